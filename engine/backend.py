@@ -1,0 +1,156 @@
+"""The compute backend: the one place that calls ``ti.init``.
+
+Everything that depends on the backend is derived here once:
+
+* ``arch``       ``cpu`` | ``cuda`` | ``auto`` (auto takes CUDA when present, else CPU);
+* ``threads``    CPU worker threads (``cpu_max_num_threads``); ignored on CUDA;
+* ``precision``  ``f32`` | ``f64``.  Taichi's ``default_fp`` is set to it, so kernels
+  written with the Python ``float`` annotation and ``ti.math.vec3`` compile in the
+  chosen precision and never name ``f32``/``f64`` themselves; ``real_np`` is the
+  matching NumPy dtype for host arrays.
+
+Taichi traps that shape this module: a field created before ``ti.init`` is an error,
+and a field used after a second ``ti.init`` crashes the interpreter.  Objects that own
+fields (terrain, tire) therefore record the backend *generation* they were allocated
+in and refuse to run in a later one (see :func:`require_generation`).
+
+Moving to a maintained Taichi fork should be a change to this file alone.
+"""
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import io
+import os
+from typing import Optional
+
+import numpy as np
+
+ARCHES = ("cpu", "cuda", "auto")
+PRECISIONS = ("f32", "f64")
+
+
+@dataclasses.dataclass(frozen=True)
+class BackendInfo:
+    """What :func:`init` set up.
+
+    Attributes:
+        arch: the architecture actually running (``cpu`` or ``cuda``).
+        requested_arch: what the caller asked for (``auto`` resolves to ``arch``).
+        threads: CPU threads Taichi may use (``None`` on CUDA).
+        precision: ``f32`` or ``f64``.
+        real_np: NumPy dtype matching ``precision``.
+        generation: incremented by every :func:`init`; fields of an older generation
+            are invalid.
+    """
+
+    arch: str
+    requested_arch: str
+    threads: Optional[int]
+    precision: str
+    real_np: type
+    generation: int
+
+
+_current: Optional[BackendInfo] = None
+_generation = 0
+
+
+class BackendError(RuntimeError):
+    """The backend was asked for something it cannot provide (e.g. CUDA without a GPU)."""
+
+
+def cuda_available() -> bool:
+    """True if Taichi can start its CUDA backend on this machine (no init needed)."""
+    try:
+        from taichi._lib import core as _ti_core
+
+        return bool(_ti_core.with_cuda())
+    except Exception:  # pragma: no cover - depends on the Taichi build
+        return False
+
+
+def init(arch: str = "cpu", threads: Optional[int] = None, precision: str = "f64",
+         debug: bool = False) -> BackendInfo:
+    """Start (or restart) Taichi and derive the dtypes.
+
+    Args:
+        arch: ``cpu``, ``cuda`` or ``auto``.
+        threads: CPU worker threads; ``None`` uses every core.
+        precision: ``f32`` or ``f64``.
+        debug: Taichi debug mode (bounds checks; slow).
+
+    Returns:
+        The :class:`BackendInfo` now in force.
+
+    Raises:
+        ValueError: an unknown arch or precision, or threads < 1.
+        BackendError: ``cuda`` was requested and no CUDA device is usable.  A CUDA run
+            never silently falls back to the CPU.
+    """
+    global _current, _generation
+    import taichi as ti
+
+    if arch not in ARCHES:
+        raise ValueError(f"arch must be one of {ARCHES}, got {arch!r}")
+    if precision not in PRECISIONS:
+        raise ValueError(f"precision must be one of {PRECISIONS}, got {precision!r}")
+    if threads is not None and int(threads) < 1:
+        raise ValueError(f"threads must be >= 1, got {threads!r}")
+
+    resolved = arch
+    if arch == "auto":
+        resolved = "cuda" if cuda_available() else "cpu"
+    if resolved == "cuda" and not cuda_available():
+        raise BackendError("arch=cuda requested but this Taichi build or machine has no CUDA device")
+
+    real = ti.f64 if precision == "f64" else ti.f32
+    kwargs = dict(default_fp=real, default_ip=ti.i32, debug=debug,
+                  log_level=os.environ.get("TERRATIRE_TI_LOG", "warn"))
+    if resolved == "cpu":
+        kwargs["arch"] = ti.cpu
+        if threads is not None:
+            kwargs["cpu_max_num_threads"] = int(threads)
+    else:
+        kwargs["arch"] = ti.cuda
+        kwargs["enable_fallback"] = False
+    with contextlib.redirect_stdout(io.StringIO()):  # Taichi prints a banner on stdout
+        ti.init(**kwargs)
+    _generation += 1
+    _current = BackendInfo(
+        arch=resolved,
+        requested_arch=arch,
+        threads=(int(threads) if threads is not None else os.cpu_count()) if resolved == "cpu" else None,
+        precision=precision,
+        real_np=np.float64 if precision == "f64" else np.float32,
+        generation=_generation,
+    )
+    return _current
+
+
+def current() -> Optional[BackendInfo]:
+    """The backend in force, or ``None`` before the first :func:`init`."""
+    return _current
+
+
+def ensure(precision: str = "f64") -> BackendInfo:
+    """Return the backend in force, starting a CPU one in ``precision`` if none is."""
+    return _current if _current is not None else init("cpu", None, precision)
+
+
+def require_generation(generation: int, owner: str) -> None:
+    """Raise if an object allocated in ``generation`` is used after a re-init."""
+    if _current is None or _current.generation != generation:
+        raise BackendError(f"{owner} was allocated under an earlier ti.init; allocate it again")
+
+
+def real_np() -> type:
+    """NumPy dtype of the current precision (starts a default backend if needed)."""
+    return ensure().real_np
+
+
+def sync() -> None:
+    """Wait for all queued kernels (used by timers; a no-op cost on CPU)."""
+    import taichi as ti
+
+    ti.sync()

@@ -1,0 +1,158 @@
+"""The run directory every scenario writes, and the device-to-host diagnostics recorder.
+
+Files (all written atomically: a temporary file renamed into place, so an interrupted
+or failed run never leaves a half-written file and never clobbers a good one):
+
+* ``config.yaml``    the fully resolved input (named soils/tires inlined, overrides applied)
+* ``meta.json``      version, git commit, arch, threads, precision, sim/wall time, real-time factor
+* ``summary.json``   the headline numbers of the run
+* ``timeseries.csv`` header row, SI units (documented in the README)
+* ``fields.npz``     final per-cell fields and grid geometry
+* ``*.png``          figures
+"""
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import subprocess
+import tempfile
+from pathlib import Path
+from typing import Any, Dict, List, Optional, Sequence
+
+import numpy as np
+import yaml
+
+
+def _atomic_bytes(path: Path, data: bytes) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def _jsonable(obj: Any) -> Any:
+    if isinstance(obj, dict):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _jsonable(obj.tolist())
+    if isinstance(obj, (np.floating, float)):
+        v = float(obj)
+        return v if np.isfinite(v) else None
+    if isinstance(obj, np.integer):
+        return int(obj)
+    return obj
+
+
+def git_commit() -> Optional[str]:
+    """The source tree's git commit, if it is a checkout (None otherwise)."""
+    try:
+        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=Path(__file__).resolve().parent,
+                             capture_output=True, text=True, timeout=5)
+        return out.stdout.strip() or None if out.returncode == 0 else None
+    except Exception:
+        return None
+
+
+class RunDirectory:
+    """A folder that receives one run's files."""
+
+    def __init__(self, path: os.PathLike):
+        self.path = Path(path)
+        self.path.mkdir(parents=True, exist_ok=True)
+        self.written: List[str] = []
+
+    def _file(self, name: str) -> Path:
+        self.written.append(name)
+        return self.path / name
+
+    def write_yaml(self, name: str, data: Dict[str, Any]) -> None:
+        _atomic_bytes(self._file(name), yaml.safe_dump(_jsonable(data), sort_keys=False).encode())
+
+    def write_json(self, name: str, data: Dict[str, Any]) -> None:
+        _atomic_bytes(self._file(name), (json.dumps(_jsonable(data), indent=2) + "\n").encode())
+
+    def write_csv(self, name: str, columns: Sequence[str], rows: np.ndarray) -> None:
+        buf = io.StringIO()
+        w = csv.writer(buf, lineterminator="\n")
+        w.writerow(columns)
+        for r in np.asarray(rows):
+            w.writerow([f"{v:.9g}" for v in r])
+        _atomic_bytes(self._file(name), buf.getvalue().encode())
+
+    def write_npz(self, name: str, arrays: Dict[str, np.ndarray]) -> None:
+        buf = io.BytesIO()
+        np.savez_compressed(buf, **arrays)
+        _atomic_bytes(self._file(name), buf.getvalue())
+
+    def figure_path(self, name: str) -> Path:
+        """Path for a figure; the caller saves through :func:`save_figure`."""
+        return self._file(name)
+
+    def save_figure(self, fig, name: str, dpi: int = 110) -> Path:
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=dpi)
+        path = self._file(name)
+        _atomic_bytes(path, buf.getvalue())
+        return path
+
+
+def meta_record(info, sim_time_s: float, wall_time_s: float, scenario: str, extra: Optional[Dict] = None):
+    """The ``meta.json`` record of a run."""
+    import taichi as ti
+
+    from engine import __version__
+
+    rec = {
+        "terratire_version": __version__,
+        "taichi_version": ".".join(str(v) for v in ti.__version__),
+        "git_commit": git_commit(),
+        "scenario": scenario,
+        "arch": info.arch,
+        "threads": info.threads,
+        "precision": info.precision,
+        "sim_time_s": sim_time_s,
+        "wall_time_s": wall_time_s,
+        "real_time_factor": wall_time_s / sim_time_s if sim_time_s > 0 else None,
+    }
+    rec.update(extra or {})
+    return rec
+
+
+class Recorder:
+    """Device-side diagnostics buffer flushed to the host every ``chunk`` rows."""
+
+    def __init__(self, columns: Sequence[str], chunk: int = 512):
+        import taichi as ti
+
+        self.columns = list(columns)
+        self.chunk = int(chunk)
+        self.buffer = ti.field(float, (self.chunk, len(self.columns)))
+        self.row = 0
+        self._host: List[np.ndarray] = []
+
+    def advance(self) -> None:
+        """Call after a kernel wrote row ``self.row``; flushes a full chunk."""
+        self.row += 1
+        if self.row == self.chunk:
+            self.flush()
+
+    def flush(self) -> None:
+        if self.row:
+            self._host.append(self.buffer.to_numpy()[: self.row].astype(np.float64))
+            self.row = 0
+
+    def table(self) -> np.ndarray:
+        self.flush()
+        if not self._host:
+            return np.zeros((0, len(self.columns)))
+        return np.concatenate(self._host, axis=0)

@@ -1,0 +1,54 @@
+"""Progress bar for long runs: simulated time, ETA and the live real-time factor.
+
+tqdm does the terminal work (rate smoothing, ETA, redraw throttling); ``quiet``
+silences it for scripts and tests.  Updates are batched so the bar costs nothing
+measurable in the step loop.
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+from tqdm import tqdm
+
+
+class Progress:
+    """Progress over simulated seconds; ``advance(dt)`` once per step."""
+
+    def __init__(self, total_sim_s: float, quiet: bool = False, label: str = "run", every: int = 25):
+        self.quiet = quiet
+        self.every = max(1, int(every))
+        self._pending = 0.0
+        self._count = 0
+        self._t0 = time.perf_counter()
+        self._sim = 0.0
+        self.bar = None
+        self.total = round(total_sim_s, 6)
+        self._shown = 0.0
+        if not quiet:
+            self.bar = tqdm(total=round(total_sim_s, 6), unit="sim-s", desc=label, file=sys.stderr,
+                            bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.2f}/{total:.2f} sim-s "
+                                       "[{elapsed}<{remaining}{postfix}]", dynamic_ncols=True)
+
+    def advance(self, dt: float) -> None:
+        self._sim += dt
+        if self.bar is None:
+            return
+        self._pending += dt
+        self._count += 1
+        if self._count % self.every == 0:
+            self._flush()
+            wall = time.perf_counter() - self._t0
+            self.bar.set_postfix_str(f"wall/sim {wall / max(self._sim, 1e-12):.3g}", refresh=False)
+
+    def _flush(self) -> None:
+        step = min(self._pending, self.total - self._shown)   # float sums may overshoot the total
+        if step > 0:
+            self.bar.update(step)
+            self._shown += step
+        self._pending = 0.0
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self._flush()
+            self.bar.close()

@@ -1,0 +1,92 @@
+"""Run a scenario file end to end: validate, start the backend, simulate, write the run directory.
+
+The CLI, the examples and the tests all come through :func:`run_scenario`, so a
+scenario behaves the same whichever face starts it.  Validation happens before the
+output directory is touched: bad input never leaves a half-made run behind.
+"""
+from __future__ import annotations
+
+import datetime as _dt
+from pathlib import Path
+from typing import Dict, List, Optional
+
+import numpy as np
+
+from engine import backend
+from engine.config import load_scenario
+from engine.outputs import RunDirectory, meta_record
+
+
+def default_out_dir(kind: str) -> Path:
+    return Path("runs") / f"{kind}_{_dt.datetime.now().strftime('%Y%m%d-%H%M%S')}"
+
+
+def backend_overrides(arch: Optional[str], threads: Optional[int], precision: Optional[str]) -> List[str]:
+    """CLI backend flags as ``--set`` overrides, so ``config.yaml`` records them."""
+    out = []
+    if arch:
+        out.append(f"run.arch={arch}")
+    if threads:
+        out.append(f"run.threads={int(threads)}")
+    if precision:
+        out.append(f"run.precision={precision}")
+    return out
+
+
+def run_scenario(path, overrides: Optional[List[str]] = None, out: Optional[Path] = None,
+                 quiet: bool = True, arch: Optional[str] = None, threads: Optional[int] = None,
+                 precision: Optional[str] = None) -> Dict:
+    """Run the scenario at ``path``; returns ``{"run_dir", "summary", "meta"}``."""
+    sc, resolved = load_scenario(path, list(overrides or []) + backend_overrides(arch, threads, precision))
+    info = backend.init(sc.run.arch, sc.run.threads, sc.run.precision)
+    run_dir = RunDirectory(out if out is not None else default_out_dir(sc.kind))
+    if sc.kind == "plate_load":
+        from engine.plate import TIMESERIES_COLUMNS, run_plate
+
+        res = run_plate(sc, quiet=quiet)
+        summary = res["summary"]
+        run_dir.write_yaml("config.yaml", resolved)
+        run_dir.write_csv("timeseries.csv", TIMESERIES_COLUMNS, res["timeseries"])
+        run_dir.write_npz("fields.npz", res["fields"][0])
+        for k, extra in enumerate(res["fields"][1:], start=1):
+            run_dir.write_npz(f"fields_plate{k}.npz", extra)
+        run_dir.write_json("summary.json", summary)
+        meta = meta_record(info, res["sim_time_s"], res["wall_time_s"], sc.kind, {"steps": res["n_steps"]})
+        run_dir.write_json("meta.json", meta)
+        if sc.figures:
+            from engine.plots import plot_plate_run
+
+            plot_plate_run(run_dir.path, summary, res["timeseries"], res["fields"][0], run_dir.save_figure)
+    else:  # pragma: no cover - guarded by config validation
+        raise ValueError(sc.kind)
+    return {"run_dir": run_dir.path, "summary": summary, "meta": meta, "files": run_dir.written}
+
+
+def load_run(run_dir: Path) -> Dict:
+    """Read a run directory back (config, summary, time series, fields)."""
+    import json
+
+    import yaml
+
+    run_dir = Path(run_dir)
+    out = {"config": yaml.safe_load((run_dir / "config.yaml").read_text()),
+           "summary": json.loads((run_dir / "summary.json").read_text()),
+           "meta": json.loads((run_dir / "meta.json").read_text())}
+    ts = run_dir / "timeseries.csv"
+    out["timeseries_columns"] = ts.read_text().splitlines()[0].split(",")
+    out["timeseries"] = np.loadtxt(ts, delimiter=",", skiprows=1, ndmin=2)
+    with np.load(run_dir / "fields.npz") as f:
+        out["fields"] = {k: f[k] for k in f.files}
+    return out
+
+
+def replot(run_dir: Path) -> List[str]:
+    """Redraw the figures of a finished run from its files."""
+    run = load_run(run_dir)
+    rd = RunDirectory(run_dir)
+    kind = run["config"].get("kind")
+    if kind == "plate_load":
+        from engine.plots import plot_plate_run
+
+        plot_plate_run(rd.path, run["summary"], run["timeseries"], run["fields"], rd.save_figure)
+    return rd.written

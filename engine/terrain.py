@@ -1,0 +1,240 @@
+"""The soil-column terrain: owns its Taichi fields; layered soil; one update per call.
+
+Layout: ``nx x ny`` square columns (spacing ``dx``) of ``nz`` cells, index ``k = 0`` at
+the top.  The bottom of the grid is fixed at ``z = -depth``; a column's surface is the
+bottom plus the sum of its cell heights, so ruts and rebound follow from the density
+law alone.  Soil properties vary with depth: each cell takes the layer that holds its
+*initial* centre depth.
+
+One :meth:`Terrain.update` = subsoil stress of the current loads (one coefficient and
+one stress launch per run of layers with the same Froehlich nu) + one compaction
+launch over the whole grid.  Nothing is copied to the host.
+
+Also here: :func:`subsoil_stress`, the NumPy-in/NumPy-out public stress function.
+"""
+from __future__ import annotations
+
+from typing import Dict, List, Tuple
+
+import numpy as np
+import taichi as ti
+
+from engine import backend
+from engine.config import Soil, StressOptions, TerrainGrid, layer_of_depths
+from kernels import compaction as kc
+from kernels import subsoil_stress as ks
+
+
+def subsoil_stress(load_xy, load_force, cell_xyz, nu: float) -> np.ndarray:
+    """Vertical stress sigma_z (Pa, compression positive) at cells from surface forces.
+
+    Args:
+        load_xy: (K, 2) m, load points on the surface z = 0.
+        load_force: (K, 3) N, world-frame force the tire exerts on the soil (a wheel
+            pressing down has negative z).
+        cell_xyz: (M, 3) m, cell centres below the surface (z < 0).
+        nu: Froehlich concentration factor (3 = elastic Boussinesq).
+
+    Starts a CPU f64 backend if none is running; computes in the backend's precision.
+    """
+    info = backend.ensure()
+    real = info.real_np
+    load_xy = np.ascontiguousarray(np.asarray(load_xy, dtype=real).reshape(-1, 2))
+    load_force = np.ascontiguousarray(np.asarray(load_force, dtype=real).reshape(-1, 3))
+    cells = np.asarray(cell_xyz, dtype=real).reshape(-1, 3)
+    if load_xy.shape[0] != load_force.shape[0]:
+        raise ValueError(f"load_xy has {load_xy.shape[0]} rows but load_force has {load_force.shape[0]}")
+    if np.any(cells[:, 2] >= 0.0):
+        raise ValueError("every cell must lie below the surface (cell z < 0)")
+    if nu < 1.0:
+        raise ValueError(f"nu must be >= 1, got {nu}")
+    k_loads, m_cells = max(1, load_xy.shape[0]), cells.shape[0]
+    xy_f = ti.Vector.field(2, float, k_loads)
+    force_f = ti.Vector.field(3, float, k_loads)
+    coef_f = ti.Vector.field(3, float, k_loads)
+    count = ti.field(ti.i32, ())
+    pts = ti.Vector.field(3, float, max(1, m_cells))
+    out = ti.field(float, max(1, m_cells))
+    if load_xy.shape[0]:
+        xy_f.from_numpy(load_xy)
+        force_f.from_numpy(load_force)
+    count[None] = load_xy.shape[0]
+    p = np.column_stack([cells[:, 0], cells[:, 1], -cells[:, 2]]).astype(real)
+    if m_cells:
+        pts.from_numpy(np.ascontiguousarray(p))
+    ks.kernel_load_coefficients(force_f, count, float(nu), coef_f)
+    ks.kernel_stress_points(float(nu), ks.nu_quarters(nu), xy_f, coef_f, load_xy.shape[0], pts, out)
+    return out.to_numpy()[:m_cells].astype(np.float64)
+
+
+def first_yield_stress(rho0: float, rho_ks: float, c: float, cs: float, sigma_k: float,
+                       sigma_s: float) -> float:
+    """Stress where the elastic line from rho_0 meets the virgin line (bisection)."""
+    def gap(s):
+        return rho_ks + c * np.log10(s / sigma_k) - (rho0 + cs * np.log10(1.0 + s / sigma_s))
+    lo, hi = 1e-3, 1e12
+    for _ in range(200):
+        mid = np.sqrt(lo * hi)
+        lo, hi = (mid, hi) if gap(mid) < 0 else (lo, mid)
+    return float(np.sqrt(lo * hi))
+
+
+class Terrain:
+    """Soil-column grid and its state.
+
+    Attributes (Taichi fields, shape (nx, ny, nz) unless noted):
+        rho: bulk density kg/m^3.  rho_p: plastic (fully unloaded) density.
+        mass: rho_0 h_0, kg/m^2, fixed.  depth: cell-centre depth below the column top.
+        sigma: applied vertical stress of the last update (Pa, compression +).
+        sigma_prev: clipped stress of the last update (trapezoid rule).
+        sigma_peak: largest compressive stress seen.
+        energy, energy_plastic: accumulated deformation work J per cell.
+        power: W per cell over the last update.
+        surface: (nx, ny) column surface height m.
+        loads: ``load_xy`` (K,) vec2 m, ``load_force`` (K,) vec3 N on the soil,
+            ``load_count`` 0-d; fill with :meth:`set_loads` or from a kernel.
+        totals: 0-d vec4 (energy of last update, energy total, plastic total, power).
+        stress_cap: 0-d, Pa; when > 0 caps sigma at the surface contact pressure.
+    """
+
+    def __init__(self, grid: TerrainGrid, soil: Soil, stress: StressOptions = StressOptions(),
+                 max_loads: int = 8192):
+        self.info = backend.ensure()
+        self.generation = self.info.generation
+        self.grid, self.soil, self.stress = grid, soil, stress
+        self.shape = grid.shape
+        nx, ny, nz = self.shape
+        self.dx = float(grid.spacing_m)
+        self.origin = tuple(float(v) for v in grid.origin)
+        self.cell_area = self.dx * self.dx
+        self.depth_total = float(grid.depth_m)
+        self.h0 = self.depth_total / nz
+        self.base_z = -self.depth_total
+        self.max_loads = int(max_loads)
+
+        centre_depths = [(k + 0.5) * self.h0 for k in range(nz)]
+        self.layer_index = np.array(layer_of_depths(soil, centre_depths), dtype=np.int32)
+        layers = [soil.layers[n] for n in self.layer_index]
+        self.nu_by_k = np.array([layer.froehlich_nu for layer in layers])
+        # runs of consecutive cells with the same nu: one stress launch each
+        self.nu_groups: List[Tuple[int, int, float]] = []
+        for k, nu in enumerate(self.nu_by_k):
+            if self.nu_groups and self.nu_groups[-1][2] == nu:
+                self.nu_groups[-1] = (self.nu_groups[-1][0], k + 1, nu)
+            else:
+                self.nu_groups.append((k, k + 1, float(nu)))
+
+        f3 = lambda: ti.field(float, (nx, ny, nz))  # noqa: E731
+        self.rho, self.rho_p, self.mass = f3(), f3(), f3()
+        self.sigma, self.sigma_prev, self.sigma_peak = f3(), f3(), f3()
+        self.energy, self.energy_plastic, self.power, self.depth = f3(), f3(), f3(), f3()
+        self.surface = ti.field(float, (nx, ny))
+        per_k = lambda: ti.field(float, nz)  # noqa: E731
+        self.rho_ks, self.c_index, self.cs_index = per_k(), per_k(), per_k()
+        self.sigma_k, self.sigma_s, self.tau = per_k(), per_k(), per_k()
+        self.load_xy = ti.Vector.field(2, float, self.max_loads)
+        self.load_force = ti.Vector.field(3, float, self.max_loads)
+        self.load_coef = ti.Vector.field(3, float, self.max_loads)
+        self.load_count = ti.field(ti.i32, ())
+        self.bbox = ti.Vector.field(4, float, ())
+        self.stress_cap = ti.field(float, ())   # Pa; 0 = no cap (see kernel_stress_grid)
+        self.totals = ti.Vector.field(4, float, ())
+
+        real = self.info.real_np
+        lay = lambda f: np.array([f(layer) for layer in layers], dtype=real)  # noqa: E731
+        self.rho_ks.from_numpy(lay(lambda L: L.compression.rho_k_kg_m3 + L.compression.saturation_slope_kg_m3
+                                   * (L.saturation - L.compression.saturation_ref)))
+        self.c_index.from_numpy(lay(lambda L: L.compression.index_c_kg_m3))
+        self.cs_index.from_numpy(lay(lambda L: L.compression.recompression_index_kg_m3))
+        self.sigma_k.from_numpy(lay(lambda L: L.compression.sigma_k_pa))
+        self.sigma_s.from_numpy(lay(lambda L: L.compression.elastic_offset_pa))
+        self.tau.from_numpy(lay(lambda L: L.compression.tau_s))
+        self.rho0_by_k = lay(lambda L: L.density_kg_m3).astype(np.float64)
+        self.reset()
+
+    # ------------------------------------------------------------------ state
+    def reset(self) -> None:
+        """Undisturbed soil: initial densities, zero stress, energy and loads."""
+        nx, ny, nz = self.shape
+        real = self.info.real_np
+        rho0 = np.broadcast_to(self.rho0_by_k, (nx, ny, nz)).astype(real)
+        self.rho.from_numpy(rho0)
+        self.rho_p.from_numpy(rho0)
+        self.mass.from_numpy((rho0 * self.h0).astype(real))
+        for f in (self.sigma, self.sigma_prev, self.sigma_peak, self.energy, self.energy_plastic, self.power):
+            f.fill(0.0)
+        self.load_count[None] = 0
+        self.stress_cap[None] = 0.0
+        kc.kernel_reset_depths(self.mass, self.rho, self.depth, self.surface, self.base_z)
+
+    def set_loads(self, xy: np.ndarray, force: np.ndarray) -> None:
+        """Host-side load list (K, 2) m and (K, 3) N (force on the soil, down = -z)."""
+        xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+        force = np.asarray(force, dtype=np.float64).reshape(-1, 3)
+        k = xy.shape[0]
+        if k > self.max_loads:
+            raise ValueError(f"{k} loads exceed max_loads={self.max_loads}")
+        real = self.info.real_np
+        buf_xy = np.zeros((self.max_loads, 2), real)
+        buf_f = np.zeros((self.max_loads, 3), real)
+        buf_xy[:k], buf_f[:k] = xy, force
+        self.load_xy.from_numpy(buf_xy)
+        self.load_force.from_numpy(buf_f)
+        self.load_count[None] = k
+
+    # ------------------------------------------------------------------ steps
+    def compute_stress(self) -> None:
+        """sigma of every cell from the current loads (influence-bounded gather)."""
+        backend.require_generation(self.generation, "Terrain")
+        ks.kernel_load_bbox(self.load_xy, self.load_count, self.bbox)
+        for k0, k1, nu in self.nu_groups:
+            ks.kernel_load_coefficients(self.load_force, self.load_count, nu, self.load_coef)
+            ks.kernel_stress_grid(nu, ks.nu_quarters(nu), ks.cutoff_factor(nu, self.stress.cutoff),
+                                  self.origin[0], self.origin[1], self.dx, k0, k1, self.depth,
+                                  self.load_xy, self.load_coef, self.load_count, self.bbox, self.stress_cap,
+                                  self.sigma)
+
+    def compact(self, dt: float) -> None:
+        """Advance the density law by dt under the current ``sigma``."""
+        kc.kernel_compact(self.rho_ks, self.c_index, self.cs_index, self.sigma_k, self.sigma_s, self.tau,
+                          self.cell_area, self.base_z, float(dt), self.sigma, self.mass,
+                          self.rho, self.rho_p, self.sigma_prev, self.sigma_peak, self.energy,
+                          self.energy_plastic, self.power, self.depth, self.surface, self.totals)
+
+    def update(self, dt: float) -> None:
+        """One terrain update: stress of the current loads, then compaction over dt."""
+        self.compute_stress()
+        self.compact(dt)
+
+    # ------------------------------------------------------------------ host views
+    def column_centres(self) -> Tuple[np.ndarray, np.ndarray]:
+        nx, ny, _ = self.shape
+        x = self.origin[0] + (np.arange(nx) + 0.5) * self.dx
+        y = self.origin[1] + (np.arange(ny) + 0.5) * self.dx
+        return x, y
+
+    def fields(self) -> Dict[str, np.ndarray]:
+        """Host copies of the per-cell fields (as written to ``fields.npz``)."""
+        rho = self.rho.to_numpy().astype(np.float64)
+        energy = self.energy.to_numpy().astype(np.float64)
+        plastic = self.energy_plastic.to_numpy().astype(np.float64)
+        rho0 = np.broadcast_to(self.rho0_by_k, rho.shape)
+        return {
+            "density": rho,
+            "density_change": rho - rho0,
+            "density_initial": np.array(rho0),
+            "sigma_z_max": self.sigma_peak.to_numpy().astype(np.float64),
+            "energy": energy,
+            "energy_plastic": plastic,
+            "energy_recoverable": energy - plastic,
+            "power": self.power.to_numpy().astype(np.float64),
+            "surface_height": self.surface.to_numpy().astype(np.float64),
+            "cell_depth": self.depth.to_numpy().astype(np.float64),
+            "mass_per_area": self.mass.to_numpy().astype(np.float64),
+            "grid_origin": np.array([self.origin[0], self.origin[1], self.base_z]),
+            "grid_spacing": np.array([self.dx, self.dx, self.h0]),
+        }
+
+    def totals_host(self) -> Dict[str, float]:
+        t = self.totals.to_numpy().astype(np.float64)
+        return {"energy_step_j": t[0], "energy_j": t[1], "energy_plastic_j": t[2], "power_w": t[3]}

@@ -1,0 +1,133 @@
+"""Visco-elastic-plastic bulk density, cell heights, surface, energy and power per cell.
+
+The density law (MODEL.md section 5), per cell, with sigma the compressive vertical
+stress (tensile totals are clipped to zero before the law):
+
+* Virgin compression line  rho_vcl(sigma) = rho_kS + C log10(sigma / sigma_k), with
+  rho_kS = rho_k + S_T (S_1 - S_k) the reference density at the cell's saturation.
+* Elastic (recompression) part  e(sigma) = C_s log10(1 + sigma / sigma_s): a stiff,
+  recoverable line, finite at zero stress.  sigma_s is a small regularising stress.
+* The cell's memory is its *plastic density* rho_p, the density it returns to when
+  fully unloaded; it starts at the initial density rho_0 and never decreases.
+* Equilibrium: rho = rho_p + e(sigma).  The plastic target is
+  max(rho_p, rho_vcl(sigma) - e(sigma)): it rises only when the state would lie
+  beyond the virgin line, so loading past the largest earlier stress follows the
+  virgin line, unloading and reloading below it follow the recompression line and
+  reloading to the earlier maximum returns to the same density.
+* Rate: the elastic part is instantaneous; the plastic part relaxes to its target
+  with time constant tau in the exact incremental form
+  rho_p <- target - (target - rho_p) exp(-dt / tau)  (tau = 0: instantaneous).
+  The seed's absolute-time (1 - exp(-t/tau)) form breaks when the stress changes
+  during contact; this one is exact however the time is split.
+* The equivalent precompression stress of the MODEL, sigma_pc, is where the virgin
+  line meets rho_0; with the elastic part the first yield is where rho_0 + e(sigma)
+  meets the virgin line, slightly above sigma_pc (see engine.terrain.first_yield_stress).
+
+Consequences that the tests check: rho >= rho_0 always; mass per column
+sum(rho h) is conserved exactly because h = m / rho with m = rho_0 h_0 fixed.
+
+Energy (MODEL section 6): the work of the vertical stress on the cell over the
+update, by the trapezoid rule dE = (sigma_old + sigma_new)/2 * A * (h_old - h_new).
+The plastic part uses the plastic height change
+dh_p = m (rho_p,new - rho_p,old) / (rho_old rho_new), which with the elastic part adds
+up exactly to the total dh; recoverable = total - plastic.  Power = dE / dt.
+The elastic strain of a density step is taken at the current density, which is higher
+on unloading than it was on loading, so a full load-unload cycle leaves a residual
+"recoverable" energy of a few per cent of the elastic work (2.3 % in the tests).
+"""
+import taichi as ti
+
+LOG10_E = 0.4342944819032518
+
+
+@ti.func
+def func_log10(x):
+    return ti.log(x) * LOG10_E
+
+
+@ti.func
+def func_elastic(sigma, cs, sigma_s):
+    """Recoverable density gain at compressive stress sigma >= 0."""
+    return cs * func_log10(1.0 + sigma / sigma_s)
+
+
+@ti.func
+def func_virgin(sigma, rho_ks, c_index, sigma_k):
+    """Virgin-line density; very low stress maps far below any real density."""
+    return rho_ks + c_index * func_log10(ti.max(sigma, 1e-6 * sigma_k) / sigma_k)
+
+
+@ti.kernel
+def kernel_compact(
+    # Model, per layer index k:
+    rho_ks_in: ti.template(), c_index_in: ti.template(), cs_index_in: ti.template(),
+    sigma_k_in: ti.template(), sigma_s_in: ti.template(), tau_in: ti.template(),
+    # Grid:
+    cell_area: float, base_z: float, dt: float,
+    # Cell state in:
+    sigma_in: ti.template(), mass_in: ti.template(),
+    # Cell state in/out:
+    rho_io: ti.template(), rho_p_io: ti.template(), sigma_prev_io: ti.template(),
+    sigma_peak_io: ti.template(), energy_io: ti.template(), energy_plastic_io: ti.template(),
+    # Out:
+    power_out: ti.template(), depth_out: ti.template(), surface_out: ti.template(),
+    totals_out: ti.template(),
+):
+    """Advance every cell by dt under ``sigma_in`` and rebuild heights, depths, surface.
+
+    ``totals_out[None]`` receives (energy of this update, energy total, plastic total,
+    power total) summed over the grid.
+    """
+    nz = rho_io.shape[2]
+    totals_out[None] = ti.Vector([0.0, 0.0, 0.0, 0.0])
+    for i, j in surface_out:
+        col_height = 0.0
+        step_e = 0.0
+        sum_e = 0.0
+        sum_p = 0.0
+        for k in range(nz):
+            s_new = ti.max(sigma_in[i, j, k], 0.0)
+            s_old = sigma_prev_io[i, j, k]
+            m = mass_in[i, j, k]
+            rho_old = rho_io[i, j, k]
+            rp_old = rho_p_io[i, j, k]
+            el = func_elastic(s_new, cs_index_in[k], sigma_s_in[k])
+            target = ti.max(rp_old, func_virgin(s_new, rho_ks_in[k], c_index_in[k], sigma_k_in[k]) - el)
+            decay = 0.0
+            if tau_in[k] > 0.0:
+                decay = ti.exp(-dt / tau_in[k])
+            rp_new = target - (target - rp_old) * decay
+            rho_new = rp_new + el
+            dh = m / rho_old - m / rho_new                      # compression positive
+            dh_p = m * (rp_new - rp_old) / (rho_old * rho_new)
+            s_avg = 0.5 * (s_old + s_new)
+            de = s_avg * cell_area * dh
+            rho_io[i, j, k] = rho_new
+            rho_p_io[i, j, k] = rp_new
+            sigma_prev_io[i, j, k] = s_new
+            sigma_peak_io[i, j, k] = ti.max(sigma_peak_io[i, j, k], s_new)
+            energy_io[i, j, k] += de
+            energy_plastic_io[i, j, k] += s_avg * cell_area * dh_p
+            power_out[i, j, k] = de / dt
+            step_e += de
+            sum_e += energy_io[i, j, k]
+            sum_p += energy_plastic_io[i, j, k]
+            h = m / rho_new
+            depth_out[i, j, k] = col_height + 0.5 * h            # from the top, fixed below
+            col_height += h
+        surface_out[i, j] = base_z + col_height
+        totals_out[None] += ti.Vector([step_e, sum_e, sum_p, step_e / dt])
+
+
+@ti.kernel
+def kernel_reset_depths(mass_in: ti.template(), rho_in: ti.template(), depth_out: ti.template(),
+                        surface_out: ti.template(), base_z: float):
+    """Depths of cell centres and column surfaces from the current densities."""
+    nz = rho_in.shape[2]
+    for i, j in surface_out:
+        col = 0.0
+        for k in range(nz):
+            h = mass_in[i, j, k] / rho_in[i, j, k]
+            depth_out[i, j, k] = col + 0.5 * h
+            col += h
+        surface_out[i, j] = base_z + col

@@ -1,0 +1,167 @@
+"""Vertical subsoil stress from surface point forces: Froehlich-Boussinesq + Cerruti.
+
+For a surface force with vertical (downward) part W and horizontal part H at
+horizontal offset d = (cell - load) from a cell at depth z (R^2 = |d|^2 + z^2):
+
+    sigma_z = nu W z^nu / (2 pi R^(nu+2))                     (Froehlich-Boussinesq)
+            + nu (nu - 2) (H . d) z^(nu-1) / (2 pi R^(nu+2))  (Cerruti, nu-generalised)
+
+Compression is positive.  At nu = 3 both terms are the elastic solutions; the
+Cerruti constant nu (nu - 2) is the one whose first moment integrates to H z for
+every nu (MODEL.md section 4).  Written with t = z^2 / R^2 the pair costs one
+division:  z^nu / R^(nu+2) = t^(nu/2) / R^2.
+
+Powers.  ``t^(nu/2)`` is built at compile time from products, ``sqrt`` and
+``sqrt(sqrt)`` when 2 nu is an integer (nu = 3, 3.5, 4, ...) and falls back to a
+run-time ``ti.pow`` otherwise (about 25x slower on CPU).  ``nu_quarters`` is the
+static selector: ``round(2 nu)`` for the fast path, ``-1`` for the general one.
+
+Gather form: every cell loops over the loads (no atomics).  Loads are given as
+precomputed coefficients so the pair loop does no redundant work:
+``a_k = nu W_k / (2 pi)`` and ``(bx, by)_k = nu (nu - 2) H_k / (2 pi)``.
+
+Influence cutoff (grid kernel only): a cell whose horizontal distance to the
+bounding box of all loads exceeds ``f z`` is skipped (sigma = 0), where
+``(1 + f^2)^(-(nu+2)/2) = eps``: every load then contributes less than ``eps`` of
+the value it would have on its own axis at that depth.  The force carried by the
+skipped part of a plane is at most ``eps^(nu/(nu+2))`` of W (1 % for eps = 1e-3,
+nu = 4); see :func:`cutoff_factor` and the tests.
+
+This module holds Taichi kernels and funcs only; it never imports ``engine``.
+"""
+import math
+
+import taichi as ti
+
+INV_TWO_PI = 1.0 / (2.0 * math.pi)
+
+
+def nu_quarters(nu: float) -> int:
+    """Static power selector: ``round(2 nu)`` if 2 nu is an integer, else ``-1``."""
+    q = round(2.0 * nu)
+    return int(q) if abs(2.0 * nu - q) < 1e-9 else -1
+
+
+def cutoff_factor(nu: float, eps: float) -> float:
+    """Radius factor f with (1 + f^2)^(-(nu+2)/2) = eps (point value relative to axis)."""
+    if eps <= 0.0:
+        return 1e30
+    return math.sqrt(eps ** (-2.0 / (nu + 2.0)) - 1.0)
+
+
+@ti.func
+def func_pow_t(t, nu, q: ti.template()):
+    """t^(nu/2); products and square roots when ``q = 2 nu`` is static, else ti.pow."""
+    r = t * 0.0 + 1.0
+    if ti.static(q < 0):
+        r = ti.pow(t, 0.5 * nu)
+    else:
+        for _ in ti.static(range(q // 4)):
+            r *= t
+        if ti.static((q % 4) >= 2):
+            r *= ti.sqrt(t)
+        if ti.static((q % 4) % 2 == 1):
+            r *= ti.sqrt(ti.sqrt(t))
+    return r
+
+
+@ti.func
+def func_sum_loads(x, y, z, nu, q: ti.template(),
+                   load_xy: ti.template(), load_coef: ti.template(), n_loads):
+    """Superposed sigma_z at (x, y, depth z > 0) of loads 0..n_loads-1."""
+    z2 = z * z
+    inv_z = 1.0 / z
+    s = z * 0.0
+    for k in range(n_loads):
+        dx = x - load_xy[k][0]
+        dy = y - load_xy[k][1]
+        inv_r2 = 1.0 / (dx * dx + dy * dy + z2)
+        p = func_pow_t(z2 * inv_r2, nu, q) * inv_r2
+        c = load_coef[k]
+        s += p * (c[0] + (c[1] * dx + c[2] * dy) * inv_z)
+    return s
+
+
+@ti.kernel
+def kernel_load_coefficients(
+    # Loads in:
+    load_force_in: ti.template(), count_in: ti.template(),
+    # Model:
+    nu: float,
+    # Loads out:
+    load_coef_out: ti.template(),
+):
+    """Turn world-frame forces on the soil into pair coefficients (a, bx, by)."""
+    for k in range(count_in[None]):
+        f = load_force_in[k]
+        load_coef_out[k] = ti.Vector([-nu * f[2], nu * (nu - 2.0) * f[0], nu * (nu - 2.0) * f[1]]) * INV_TWO_PI
+
+
+@ti.kernel
+def kernel_stress_points(
+    # Model:
+    nu: float, q: ti.template(),
+    # Loads in:
+    load_xy_in: ti.template(), load_coef_in: ti.template(), n_loads: ti.i32,
+    # Cells in: (x, y, depth) per point
+    point_in: ti.template(),
+    # Out:
+    sigma_out: ti.template(),
+):
+    """sigma_z at an arbitrary list of points (x, y, depth > 0)."""
+    for m in point_in:
+        c = point_in[m]
+        sigma_out[m] = func_sum_loads(c[0], c[1], c[2], nu, q, load_xy_in, load_coef_in, n_loads)
+
+
+@ti.kernel
+def kernel_load_bbox(
+    load_xy_in: ti.template(), count_in: ti.template(), bbox_out: ti.template(),
+):
+    """Bounding box (xmin, xmax, ymin, ymax) of the loads, written to a 4-vector field."""
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        lo = ti.Vector([1e30, 1e30])
+        hi = ti.Vector([-1e30, -1e30])
+        for k in range(count_in[None]):
+            lo = ti.min(lo, load_xy_in[k])
+            hi = ti.max(hi, load_xy_in[k])
+        bbox_out[None] = ti.Vector([lo[0], hi[0], lo[1], hi[1]])
+
+
+@ti.kernel
+def kernel_stress_grid(
+    # Model:
+    nu: float, q: ti.template(), cutoff_f: float,
+    # Grid:
+    origin_x: float, origin_y: float, spacing: float, k_begin: ti.i32, k_end: ti.i32,
+    depth_in: ti.template(),
+    # Loads in:
+    load_xy_in: ti.template(), load_coef_in: ti.template(), count_in: ti.template(), bbox_in: ti.template(),
+    cap_in: ti.template(),
+    # Out:
+    sigma_out: ti.template(),
+):
+    """sigma_z of every cell with layer index in [k_begin, k_end), cut off by influence.
+
+    ``depth_in[i, j, k]`` is the depth of the cell centre below its column's surface.
+    Column (i, j) has its centre at ``origin + (i + 1/2, j + 1/2) * spacing``.
+    ``cap_in[None] > 0`` caps the compressive stress at that value (seed 004 caps it at
+    the surface contact pressure): summed point loads overshoot near the surface where
+    the cell depth is below half the load spacing.
+    """
+    bb = bbox_in[None]
+    cap = cap_in[None]
+    n_loads = count_in[None]
+    for i, j, k in ti.ndrange(sigma_out.shape[0], sigma_out.shape[1], (k_begin, k_end)):
+        x = origin_x + (i + 0.5) * spacing
+        y = origin_y + (j + 0.5) * spacing
+        z = depth_in[i, j, k]
+        ox = ti.max(0.0, ti.max(bb[0] - x, x - bb[1]))
+        oy = ti.max(0.0, ti.max(bb[2] - y, y - bb[3]))
+        s = z * 0.0
+        if n_loads > 0 and ox * ox + oy * oy <= (cutoff_f * z) ** 2:
+            s = func_sum_loads(x, y, z, nu, q, load_xy_in, load_coef_in, n_loads)
+            if cap > 0.0:
+                s = ti.min(s, cap)
+        sigma_out[i, j, k] = s
