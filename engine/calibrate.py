@@ -1,0 +1,51 @@
+"""Tire calibration: per-element stiffness from a measured rigid-ground load-deflection curve.
+
+The thesis divides whole-tire element values by the number of masses in contact; that
+rule depends on the contact patch it is meant to predict.  Here the whole model is
+solved statically on rigid ground at the measured loads and the ``rim`` element scale
+(k1, k2, k7, with their dampers) is adjusted until the model's deflections match the
+measured ones in the least-squares sense of log deflection.  Deflection varies almost
+inversely with that scale, so the fixed-point update s <- s * geomean(d_model / d_meas)
+converges in a few static solves.  The ``bending`` scale (k3) sets how linear the
+model's curve is (a stiffer ring engages more of the rim springs); it is kept as given.
+"""
+from __future__ import annotations
+
+from typing import Dict, Sequence
+
+import numpy as np
+
+from engine.tire import Tire, TireSpec, static_load
+
+
+def points_from_line(slope_n_m: float, offset_n: float, loads_n: Sequence[float]):
+    """Deflections of a measured line F = slope d + offset at the given loads."""
+    return [(f - offset_n) / slope_n_m for f in loads_n]
+
+
+def calibrate_tire(spec: TireSpec, loads_n: Sequence[float], deflections_m: Sequence[float],
+                   iterations: int = 8, rtol: float = 1e-3) -> Dict:
+    """Fit ``element_scale['rim']``; returns the calibrated spec and the fit record."""
+    loads, meas = np.asarray(loads_n, float), np.asarray(deflections_m, float)
+    data = spec.model_dump()
+    scale = dict(data["element_scale"])
+    history = []
+    for _ in range(iterations):
+        data["element_scale"] = dict(scale)
+        trial = TireSpec.model_validate(data)
+        tire = Tire(trial)
+        model = np.array([static_load(tire, f)["deflection_m"] for f in loads])
+        ratio = float(np.exp(np.mean(np.log(model / meas))))
+        history.append({"rim_scale": scale["rim"], "deflections_m": model.tolist(), "ratio": ratio})
+        if abs(ratio - 1.0) < rtol:
+            break
+        scale["rim"] *= ratio
+    data["element_scale"] = dict(scale)
+    data["calibration"] = {
+        "method": "rim element scale fitted to rigid-ground static deflections (terratire calibrate)",
+        "loads_n": loads.tolist(), "measured_deflection_m": meas.tolist(),
+        "model_deflection_m": history[-1]["deflections_m"],
+        "relative_error": (np.array(history[-1]["deflections_m"]) / meas - 1.0).tolist(),
+        "iterations": len(history),
+    }
+    return {"spec": TireSpec.model_validate(data), "history": history}

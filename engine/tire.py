@@ -1,0 +1,324 @@
+"""Tire models that own their fields: the 3-layer lumped-mass tire and the rigid wheel.
+
+Geometry (MODEL.md section 2.1): ``Nm`` masses per plane at theta_a = 2 pi a / Nm (a = 0
+at the bottom, theta growing in the rolling direction about +y), sidewall planes at
+radius R_u - h and lateral offsets +b/3 (left) and -b/3 (right), the belt/tread plane
+at R_u, y = 0.  Masses: m_tire / (3 Nm) each (sidewalls together 2/3 of m_tire, belt
+1/3).  Rim: a solid cylinder of radius R_u - h and width b for its inertia.
+
+``element_scale`` in the tire file turns the thesis' whole-tire element values into
+per-element ones; :func:`engine.calibrate.calibrate_tire` finds the scales that
+reproduce a measured rigid-ground load-deflection curve (replacing the thesis' rule of
+dividing by the number of masses in contact).
+"""
+from __future__ import annotations
+
+import math
+from typing import Dict, List, Literal, Optional
+
+import numpy as np
+import taichi as ti
+from pydantic import Field, model_validator
+
+from engine import backend
+from engine.config import Strict
+from kernels import tire_dynamics as kt
+
+G = 9.80665
+
+
+class Elements(Strict):
+    """Element stiffness (N/m) k1..k8 and damping c1..c7 as fractions of stiffness."""
+
+    k1: float = Field(gt=0.0)
+    k2: float = Field(gt=0.0)
+    k3: float = Field(gt=0.0)
+    k4: float = Field(gt=0.0)
+    k5: float = Field(gt=0.0)
+    k6: float = Field(gt=0.0)
+    k7: float = Field(gt=0.0)
+    k8: float = Field(gt=0.0)
+    c_fraction: List[float] = Field(min_length=7, max_length=7,
+                                    description="c1..c7 as fractions of k1, k2, k3, k4, k5, k6, k7 (thesis)")
+
+
+class GroundContact(Strict):
+    """Rigid-ground penalty contact per node."""
+
+    stiffness_n_m: float = Field(2e6, gt=0.0)
+    damping_n_s_m: float = Field(300.0, ge=0.0)
+    friction: float = Field(0.8, ge=0.0)
+    friction_regularisation_m_s: float = Field(1e-3, gt=0.0)
+
+
+class TireSpec(Strict):
+    """A tire file (configs/tires/*.yaml)."""
+
+    name: str
+    model: Literal["lumped_3layer", "rigid"]
+    description: str = ""
+    sources: List[str] = Field(default_factory=list)
+    unloaded_radius_m: float = Field(gt=0.0)
+    width_m: float = Field(gt=0.0)
+    tread_height_m: float = Field(0.0, ge=0.0)
+    tire_mass_kg: float = Field(0.0, ge=0.0)
+    rim_mass_kg: float = Field(gt=0.0)
+    masses_per_plane: int = Field(72, ge=8, le=2000)
+    elements: Optional[Elements] = None
+    element_scale: Dict[str, float] = Field(
+        default_factory=lambda: {"rim": 1.0, "ring": 1.0},
+        description="per-element multipliers: 'rim' scales k1 k2 k7, 'bending' k3 (default: ring), "
+                    "'ring' k4 k5 k6 k8")
+    lug_count: int = Field(0, ge=0)
+    lug_height_m: float = Field(0.0, ge=0.0)
+    lug_width_m: float = Field(0.0, ge=0.0)
+    nodes_across: int = Field(3, ge=1, le=64, description="rigid wheel: node rows across the width")
+    calibration: Optional[Dict] = None
+
+    @model_validator(mode="after")
+    def _needs(self):
+        if self.model == "lumped_3layer":
+            if self.elements is None:
+                raise ValueError("elements: required for model lumped_3layer")
+            if self.tire_mass_kg <= 0.0:
+                raise ValueError("tire_mass_kg: must be > 0 for model lumped_3layer")
+            if self.tread_height_m >= self.unloaded_radius_m:
+                raise ValueError("tread_height_m must be smaller than unloaded_radius_m")
+        if self.lug_count and self.lug_height_m <= 0.0:
+            raise ValueError("lug_height_m: must be > 0 when lug_count > 0")
+        return self
+
+
+def element_values(spec: TireSpec) -> np.ndarray:
+    """k1..k8 and c1..c7 after ``element_scale`` (c = fraction * k)."""
+    e = spec.elements
+    rim, ring = spec.element_scale.get("rim", 1.0), spec.element_scale.get("ring", 1.0)
+    bend = spec.element_scale.get("bending", ring)
+    k = np.array([e.k1 * rim, e.k2 * rim, e.k3 * bend, e.k4 * ring, e.k5 * ring, e.k6 * ring, e.k7 * rim,
+                  e.k8 * ring])
+    c = np.array(e.c_fraction) * k[:7]
+    return k, c
+
+
+def node_geometry(spec: TireSpec):
+    """Undeformed node places u (rim frame), local axes e_c, e_r, masses; (N, 3) arrays."""
+    R_u, b, h = spec.unloaded_radius_m, spec.width_m, spec.tread_height_m
+    if spec.model == "lumped_3layer":
+        nm = spec.masses_per_plane
+        planes = [(R_u - h, b / 3.0), (R_u - h, -b / 3.0), (R_u, 0.0)]
+        radii_y = [(r, y, 2 * math.pi * a / nm) for r, y in planes for a in range(nm)]
+        mass = np.full(3 * nm, spec.tire_mass_kg / (3 * nm))
+    else:
+        # rigid wheel: rows across the width, optional lugs as extra radius at lug angles
+        nm = spec.masses_per_plane
+        rows = spec.nodes_across
+        ys = [0.0] if rows == 1 else list(np.linspace(-b / 2, b / 2, rows))
+        radii_y = []
+        for y in ys:
+            for a in range(nm):
+                th = 2 * math.pi * a / nm
+                r = R_u
+                if spec.lug_count:
+                    phase = (th * spec.lug_count / (2 * math.pi)) % 1.0
+                    half = spec.lug_width_m / (2 * math.pi * R_u) * spec.lug_count / 2
+                    if phase < half or phase > 1 - half:
+                        r = R_u + spec.lug_height_m
+                radii_y.append((r, y, th))
+        mass = np.zeros(len(radii_y))
+    u, ec, er = [], [], []
+    for r, y, th in radii_y:
+        e_r = np.array([-math.sin(th), 0.0, -math.cos(th)])     # a = 0 points down
+        e_c = np.cross([0.0, 1.0, 0.0], e_r)
+        u.append(r * e_r + np.array([0.0, y, 0.0]))
+        ec.append(e_c)
+        er.append(e_r)
+    return np.array(u), np.array(ec), np.array(er), mass
+
+
+class Tire:
+    """A tire (lumped 3-layer or rigid) and its rim, as Taichi fields.
+
+    Attributes:
+        nm: masses per plane (rigid: nodes per row); n_nodes: all nodes.
+        pos, vel: (N,) vec3 node state (world); f_contact: (N,) vec3 ground force per node.
+        X, V, W, R: rim position, velocity, angular velocity (world), orientation matrix.
+        rim_force, rim_torque: applied on the rim (world).  dof_held / dof_target: drivers.
+    """
+
+    def __init__(self, spec: TireSpec, ground: Optional[GroundContact] = GroundContact(),
+                 global_damping: float = 0.0):
+        self.info = backend.ensure()
+        self.generation = self.info.generation
+        self.spec = spec
+        self.rigid = spec.model == "rigid"
+        u, ec, er, mass = node_geometry(spec)
+        self.n_nodes = len(u)
+        self.nm = spec.masses_per_plane if not self.rigid else self.n_nodes // 3 if self.n_nodes % 3 == 0 else 0
+        self.nm_kernel = self.n_nodes // 3 if not self.rigid else (self.n_nodes + 2) // 3
+        n_alloc = 3 * self.nm_kernel
+        real = self.info.real_np
+        pad = lambda a: np.concatenate([a, np.zeros((n_alloc - len(a),) + a.shape[1:])]).astype(real)  # noqa
+        self.u_np = u
+        self.mass_np = mass
+        vec = lambda: ti.Vector.field(3, float, n_alloc)  # noqa: E731
+        self.u, self.ec, self.er = vec(), vec(), vec()
+        self.pos, self.vel, self.d, self.dd, self.f_elem, self.f_contact = vec(), vec(), vec(), vec(), vec(), vec()
+        self.node_mass = ti.field(float, n_alloc)
+        self.u.from_numpy(pad(u))
+        self.ec.from_numpy(pad(ec))
+        self.er.from_numpy(pad(er))
+        self.node_mass.from_numpy(np.where(pad(mass) > 0, pad(mass), 1.0).astype(real))
+        self.prm = ti.Vector.field(kt.PRM_SIZE, float, ())
+        self.X, self.V, self.W = (ti.Vector.field(3, float, ()) for _ in range(3))
+        self.R = ti.Matrix.field(3, 3, float, ())
+        self.inertia = ti.Matrix.field(3, 3, float, ())
+        self.gravity = ti.Vector.field(3, float, ())
+        self.rim_force, self.rim_torque = ti.Vector.field(3, float, ()), ti.Vector.field(3, float, ())
+        self.dof_held = ti.Vector.field(6, ti.i32, ())
+        self.dof_target = ti.Vector.field(6, float, ())
+        self.contact_total = ti.Vector.field(6, float, ())
+        self.energy_out = ti.Vector.field(3, float, ())
+        self.rim_mass = float(spec.rim_mass_kg + (spec.tire_mass_kg if self.rigid else 0.0))
+        r_in = spec.unloaded_radius_m - spec.tread_height_m
+        ixx = self.rim_mass * (3 * r_in ** 2 + spec.width_m ** 2) / 12.0
+        self.inertia[None] = np.diag([ixx, 0.5 * self.rim_mass * r_in ** 2, ixx]).astype(real)
+        self.ground = ground
+        self.set_params(global_damping=global_damping)
+        self.gravity[None] = [0.0, 0.0, -G]
+        self.place(height=spec.unloaded_radius_m + 0.01)
+
+    # ------------------------------------------------------------------ set-up
+    def set_params(self, global_damping: float = 0.0, ground_z: float = 0.0) -> None:
+        p = np.zeros(kt.PRM_SIZE)
+        if not self.rigid:
+            k, c = element_values(self.spec)
+            p[kt.PRM_K:kt.PRM_K + 8] = k
+            p[kt.PRM_C:kt.PRM_C + 7] = c
+        g = self.ground or GroundContact()
+        p[kt.PRM_GROUND_K] = g.stiffness_n_m
+        p[kt.PRM_GROUND_C] = g.damping_n_s_m
+        p[kt.PRM_MU] = g.friction
+        p[kt.PRM_FRICTION_REG] = g.friction_regularisation_m_s
+        p[kt.PRM_GLOBAL_DAMP] = global_damping
+        p[kt.PRM_GROUND_Z] = ground_z
+        self.prm[None] = p.astype(self.info.real_np)
+
+    def place(self, height: float, x: float = 0.0, velocity=(0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0)) -> None:
+        """Put the undeformed tire with its axle at (x, 0, height), moving rigidly."""
+        X = np.array([x, 0.0, height])
+        V, W = np.array(velocity, float), np.array(omega, float)
+        n_alloc = self.pos.shape[0]
+        pos = np.zeros((n_alloc, 3))
+        vel = np.zeros((n_alloc, 3))
+        pos[: self.n_nodes] = X + self.u_np
+        vel[: self.n_nodes] = V + np.cross(W, self.u_np)
+        real = self.info.real_np
+        self.pos.from_numpy(pos.astype(real))
+        self.vel.from_numpy(vel.astype(real))
+        self.X[None], self.V[None], self.W[None] = X.astype(real), V.astype(real), W.astype(real)
+        self.R[None] = np.eye(3).astype(real)
+        self.rim_force[None] = [0.0, 0.0, 0.0]
+        self.rim_torque[None] = [0.0, 0.0, 0.0]
+        self.dof_held[None] = [0, 0, 0, 0, 0, 0]
+        self.dof_target[None] = [0.0] * 6
+
+    def hold(self, held, target=None) -> None:
+        """Drivers: held[c] = 1 holds DOF c (x, y, z, rot x, rot y, rot z) at target[c] (m/s, rad/s)."""
+        self.dof_held[None] = [int(h) for h in held]
+        self.dof_target[None] = list(target) if target is not None else [0.0] * 6
+
+    def stable_dt(self) -> float:
+        """Largest stable explicit time step: 2 / omega_max with a Gershgorin bound (x 0.9)."""
+        kg = (self.ground or GroundContact()).stiffness_n_m
+        if self.rigid:
+            return 0.9 * 2.0 / math.sqrt(kg * 4 / self.rim_mass)
+        k, c = element_values(self.spec)
+        k1, k2, k3, k4, k5, k6, k7, k8 = k
+        c1, c2, c3, c4, c5, c6, c7 = c
+        m = float(self.mass_np[0])
+        side = max(k1 + 4 * k3 + 2 * k6, k2 + 4 * k4 + 2 * k8, k7 + 2 * k5)
+        belt = max(4 * k3 + 4 * k6, 4 * k4 + 4 * k8, 4 * k5)
+        w = math.sqrt((max(side, belt) + kg) / m)
+        g = self.ground or GroundContact()
+        c_side = max(c1 + 2 * c5, c2 + 4 * c4 + 2 * c6, c7 + 2 * c3)
+        c_belt = max(4 * c5, 4 * c4 + 4 * c6, 4 * c3)
+        zeta = (max(c_side, c_belt) + g.damping_n_s_m) / (2.0 * m * w)   # damping shortens the limit
+        return 0.9 * 2.0 / w * (math.sqrt(1 + zeta ** 2) - zeta)
+
+    # ------------------------------------------------------------------ stepping
+    def step(self, n_sub: int, dt: float, ground: bool = True) -> None:
+        backend.require_generation(self.generation, "Tire")
+        kt.kernel_tire_substeps(int(n_sub), float(dt), self.nm_kernel, self.rigid, ground, self.prm,
+                                self.node_mass, self.u, self.ec, self.er, self.rim_mass, self.inertia,
+                                self.gravity, self.rim_force, self.rim_torque, self.dof_held, self.dof_target,
+                                self.X, self.V, self.W, self.R, self.pos, self.vel, self.d, self.dd,
+                                self.f_elem, self.f_contact, self.contact_total)
+
+    def energy(self) -> Dict[str, float]:
+        kt.kernel_tire_energy(self.nm_kernel, self.rigid, self.prm, self.node_mass, self.u, self.ec, self.er,
+                              self.rim_mass, self.inertia, self.X, self.V, self.W, self.R, self.pos, self.vel,
+                              self.d, self.dd, self.energy_out)
+        e = self.energy_out.to_numpy().astype(np.float64)
+        return {"kinetic_j": e[0], "elastic_j": e[1], "ground_j": e[2], "total_j": float(e.sum())}
+
+    def deformations(self) -> np.ndarray:
+        """(N, 3) local deformations (c, y, r) of the last sub-step."""
+        return self.d.to_numpy()[: self.n_nodes].astype(np.float64)
+
+    def state(self) -> Dict[str, np.ndarray]:
+        return {"X": self.X.to_numpy().astype(np.float64), "V": self.V.to_numpy().astype(np.float64),
+                "W": self.W.to_numpy().astype(np.float64), "R": self.R.to_numpy().astype(np.float64),
+                "pos": self.pos.to_numpy()[: self.n_nodes].astype(np.float64),
+                "vel": self.vel.to_numpy()[: self.n_nodes].astype(np.float64),
+                "f_contact": self.f_contact.to_numpy()[: self.n_nodes].astype(np.float64),
+                "contact_total": self.contact_total.to_numpy().astype(np.float64)}
+
+
+def static_load(tire: Tire, load_n: float, max_time_s: float = 3.0, tol_m: float = 1e-7,
+                mass_scale: float = 100.0) -> Dict:
+    """Press the rim vertically onto rigid ground (z = 0) until at rest (dynamic relaxation).
+
+    The rim may move only vertically and carries the whole load (gravity off: the
+    quarter-car rig of the thesis loads the tire through the hub), so the ground
+    reaction at rest equals ``load_n``.  The static answer does not depend on the
+    masses, so they are scaled by ``mass_scale`` during the solve (dt grows with its
+    square root) and restored afterwards.  Returns load, deflection (rim-centre drop
+    from first contact: R_u - z_rim, lugs included), contact length along x (span of
+    the loaded nodes plus one node spacing), and the node state.
+    """
+    spec = tire.spec
+    r_contact = spec.unloaded_radius_m + (spec.lug_height_m if spec.lug_count else 0.0)
+    real = tire.info.real_np
+    mass0, rim0, inertia0 = tire.node_mass.to_numpy(), tire.rim_mass, tire.inertia.to_numpy()
+    tire.node_mass.from_numpy((mass0 * mass_scale).astype(real))
+    tire.rim_mass, tire.inertia[None] = rim0 * mass_scale, (inertia0 * mass_scale).astype(real)
+    tire.gravity[None] = [0.0, 0.0, 0.0]
+    try:
+        dt = 0.5 * tire.stable_dt() * math.sqrt(mass_scale)
+        w_vertical = math.sqrt(2e5 / tire.rim_mass)
+        tire.set_params(global_damping=1.5 * w_vertical)
+        tire.place(height=r_contact + 1e-4)
+        tire.rim_force[None] = [0.0, 0.0, -float(load_n)]
+        tire.hold([1, 1, 0, 1, 1, 1])
+        block = max(1, int(0.2 / w_vertical / dt))
+        last, t = None, 0.0
+        while t < max_time_s * math.sqrt(mass_scale):
+            tire.step(block, dt)
+            t += block * dt
+            z = float(tire.X.to_numpy()[2])
+            if last is not None and abs(z - last) < tol_m:
+                break
+            last = z
+        st = tire.state()
+    finally:
+        tire.node_mass.from_numpy(mass0)
+        tire.rim_mass, tire.inertia[None] = rim0, inertia0
+        tire.gravity[None] = [0.0, 0.0, -G]
+        tire.set_params(global_damping=0.0)
+    contact = st["f_contact"][:, 2] > 1e-6 * max(load_n, 1.0)
+    xs = st["pos"][contact, 0]
+    arc = 2 * math.pi * spec.unloaded_radius_m / spec.masses_per_plane
+    length = float(xs.max() - xs.min() + arc) if contact.any() else 0.0
+    return {"load_n": float(load_n), "ground_reaction_n": float(st["contact_total"][2]),
+            "deflection_m": float(r_contact - st["X"][2]), "contact_length_m": length,
+            "nodes_in_contact": int(contact.sum()), "state": st}

@@ -1,0 +1,237 @@
+"""Tire dynamics: the 3-layer lumped-mass tire (or a rigid wheel) on a rigid rim, a block
+of sub-steps per launch.
+
+Nodes ``n = plane * Nm + a``; planes 0 left sidewall (+y), 1 right sidewall (-y),
+2 belt/tread (centre); ``a`` is the angular index.  Each node has an undeformed place
+``u`` in the rim frame and a local frame (circumferential e_c, lateral e_y, radial e_r)
+fixed in the rim.  Its deformation is ``d = A^T (R^T (p - X)) - A^T u`` and its rate
+``A^T R^T (v - V - w x (p - X))`` (zero under any rigid motion: frame invariance).
+
+Elements (thesis Table 3-1; scalar measures s with force -(k s + c ds/dt) ds/dp):
+
+    rim-sidewall  radial k1 c1, circumferential k2 c2, lateral k7 c7       s = d_m
+    in-plane      radial difference k3, circumferential difference k4 c4   s = d_m(a+1) - d_m(a)
+    side-belt     lateral k5 c3, radial k6 c5, circumferential k8 c6       s = d_m(belt) - d_m(side)
+
+Every element is the gradient of a potential (or a Rayleigh dissipation function) of the
+relative positions (velocities), so the rim receives exactly the reaction: force
+``-sum f`` and torque ``-sum (p - X) x f``; momentum is conserved and an undamped tire
+keeps its energy (up to the integrator's bounded oscillation).
+
+Ground: a rigid plane z = ground_z with penalty stiffness/damping per node and
+regularised Coulomb friction.  Integration: symplectic Euler for nodes and rim; rim
+orientation by the exact rotation of w dt (Rodrigues) and re-orthonormalisation.
+Rim DOFs (world x, y, z, rot x, rot y, rot z) may each be free or held at a prescribed
+velocity (drivers).  ``rigid`` (static) makes the nodes follow the rim: a rigid wheel,
+whose contact forces act on the rim directly.
+
+Parameter vector ``prm`` (0-d, see PRM_* indices) holds every run-time number so that
+changing one never recompiles.
+"""
+import taichi as ti
+
+# stiffness k1..k8 -> prm[0..7]; damping c1..c7 -> prm[8..14]
+PRM_K = 0
+PRM_C = 8
+PRM_GROUND_K = 15
+PRM_GROUND_C = 16
+PRM_MU = 17
+PRM_FRICTION_REG = 18     # velocity (m/s) below which friction is viscous
+PRM_GLOBAL_DAMP = 19      # 1/s, dynamic-relaxation damping on every mass
+PRM_GROUND_Z = 20
+PRM_SIZE = 24
+
+
+@ti.func
+def func_axes(R, ec, er):
+    return R @ ec, R @ ti.Vector([0.0, 1.0, 0.0]), R @ er
+
+
+@ti.func
+def func_local(R, ec, er, w):
+    """Components (c, y, r) of world vector w in a node's local frame."""
+    q = R.transpose() @ w
+    return ti.Vector([q.dot(ec), q[1], q.dot(er)])
+
+
+@ti.func
+def func_rodrigues(phi):
+    ang = phi.norm()
+    M = ti.Matrix.identity(float, 3)
+    if ang > 1e-12:
+        k = phi / ang
+        K = ti.Matrix([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+        M = M + ti.sin(ang) * K + (1.0 - ti.cos(ang)) * (K @ K)
+    return M
+
+
+@ti.func
+def func_orthonormalize(R):
+    c0 = ti.Vector([R[0, 0], R[1, 0], R[2, 0]]).normalized()
+    c1 = ti.Vector([R[0, 1], R[1, 1], R[2, 1]])
+    c1 = (c1 - c0 * c0.dot(c1)).normalized()
+    c2 = c0.cross(c1)
+    return ti.Matrix.cols([c0, c1, c2])
+
+
+@ti.func
+def func_deformations(nm: ti.i32, X, V, W, R, pos, vel, u, ec, er, d_out, dd_out):
+    for n in range(3 * nm):
+        rel = pos[n] - X
+        d_out[n] = func_local(R, ec[n], er[n], rel) - func_local(ti.Matrix.identity(float, 3), ec[n], er[n], u[n])
+        dd_out[n] = func_local(R, ec[n], er[n], vel[n] - V - W.cross(rel))
+
+
+@ti.func
+def func_element_forces(nm: ti.i32, R, prm, ec, er, d, dd, f_out):
+    """Accumulate element forces on every node into f_out (world frame)."""
+    for n in range(3 * nm):
+        f_out[n] = ti.Vector([0.0, 0.0, 0.0])
+    # rim - sidewall springs (planes 0 and 1): radial k1 c1, circumferential k2 c2, lateral k7 c7
+    for n in range(2 * nm):
+        Ec, Ey, Er = func_axes(R, ec[n], er[n])
+        f_out[n] += -(prm[PRM_K + 0] * d[n][2] + prm[PRM_C + 0] * dd[n][2]) * Er
+        f_out[n] += -(prm[PRM_K + 1] * d[n][0] + prm[PRM_C + 1] * dd[n][0]) * Ec
+        f_out[n] += -(prm[PRM_K + 6] * d[n][1] + prm[PRM_C + 6] * dd[n][1]) * Ey
+    # in-plane neighbours: radial difference k3, circumferential difference k4 c4
+    for n in range(3 * nm):
+        plane = n // nm
+        m = plane * nm + (n % nm + 1) % nm
+        Ec_n, _, Er_n = func_axes(R, ec[n], er[n])
+        Ec_m, _, Er_m = func_axes(R, ec[m], er[m])
+        sr = prm[PRM_K + 2] * (d[m][2] - d[n][2])
+        sc = prm[PRM_K + 3] * (d[m][0] - d[n][0]) + prm[PRM_C + 3] * (dd[m][0] - dd[n][0])
+        f_out[n] += sr * Er_n + sc * Ec_n
+        f_out[m] += -sr * Er_m - sc * Ec_m
+    # sidewall - belt at the same angle: lateral k5 c3, radial k6 c5, circumferential k8 c6
+    for n in range(2 * nm):
+        b = 2 * nm + n % nm
+        Ec, Ey, Er = func_axes(R, ec[n], er[n])
+        sy = prm[PRM_K + 4] * (d[b][1] - d[n][1]) + prm[PRM_C + 2] * (dd[b][1] - dd[n][1])
+        sr = prm[PRM_K + 5] * (d[b][2] - d[n][2]) + prm[PRM_C + 4] * (dd[b][2] - dd[n][2])
+        sc = prm[PRM_K + 7] * (d[b][0] - d[n][0]) + prm[PRM_C + 5] * (dd[b][0] - dd[n][0])
+        g = sy * Ey + sr * Er + sc * Ec
+        f_out[n] += g
+        f_out[b] += -g
+
+
+@ti.func
+def func_ground_force(p, v, prm):
+    f = ti.Vector([0.0, 0.0, 0.0])
+    pen = prm[PRM_GROUND_Z] - p[2]
+    if pen > 0.0:
+        fn = ti.max(0.0, prm[PRM_GROUND_K] * pen - prm[PRM_GROUND_C] * v[2])
+        vt = ti.Vector([v[0], v[1]])
+        speed = vt.norm()
+        ft = -vt * (prm[PRM_MU] * fn / ti.max(speed, prm[PRM_FRICTION_REG]))
+        f = ti.Vector([ft[0], ft[1], fn])
+    return f
+
+
+@ti.kernel
+def kernel_tire_substeps(
+    n_sub: ti.i32, dt: float, nm: ti.i32, rigid: ti.template(), ground: ti.template(),
+    # Model:
+    prm: ti.template(), node_mass: ti.template(), u: ti.template(), ec: ti.template(), er: ti.template(),
+    rim_mass: float, rim_inertia_body: ti.template(), gravity: ti.template(),
+    # Drivers: applied rim force/torque (world), DOF mode (1 = held at target velocity), targets
+    rim_force_in: ti.template(), rim_torque_in: ti.template(), dof_held: ti.template(),
+    dof_target: ti.template(),
+    # State in/out:
+    X: ti.template(), V: ti.template(), W: ti.template(), R: ti.template(),
+    pos: ti.template(), vel: ti.template(),
+    # Work fields and out:
+    d: ti.template(), dd: ti.template(), f_elem: ti.template(), f_contact: ti.template(),
+    contact_total_out: ti.template(),
+):
+    """Advance ``n_sub`` sub-steps of ``dt``.  Serial on purpose: hundreds of nodes."""
+    ti.loop_config(serialize=True)
+    for _ in range(n_sub):
+        Xs, Vs, Ws, Rs = X[None], V[None], W[None], R[None]
+        g = gravity[None]
+        n_nodes = 3 * nm
+        if ti.static(rigid):
+            for n in range(n_nodes):
+                rel = Rs @ u[n]
+                pos[n] = Xs + rel
+                vel[n] = Vs + Ws.cross(rel)
+        else:
+            func_deformations(nm, Xs, Vs, Ws, Rs, pos, vel, u, ec, er, d, dd)
+            func_element_forces(nm, Rs, prm[None], ec, er, d, dd, f_elem)
+        F = rim_force_in[None] + rim_mass * g - prm[None][PRM_GLOBAL_DAMP] * rim_mass * Vs
+        T = rim_torque_in[None]
+        ctot = ti.Vector([0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+        for n in range(n_nodes):
+            fc = ti.Vector([0.0, 0.0, 0.0])
+            if ti.static(ground):
+                fc = func_ground_force(pos[n], vel[n], prm[None])
+            f_contact[n] = fc
+            rel = pos[n] - Xs
+            mc = rel.cross(fc)
+            ctot += ti.Vector([fc[0], fc[1], fc[2], mc[0], mc[1], mc[2]])
+            if ti.static(rigid):
+                F += fc
+                T += mc
+            else:
+                fe = f_elem[n]
+                F -= fe
+                T -= rel.cross(fe)
+                m = node_mass[n]
+                acc = (fe + fc) / m + g - prm[None][PRM_GLOBAL_DAMP] * vel[n]
+                vel[n] += dt * acc
+                pos[n] += dt * vel[n]
+        contact_total_out[None] = ctot
+        # rim: translation and rotation, held DOFs take their target velocity
+        Vn = Vs + dt * F / rim_mass
+        Iw = Rs @ rim_inertia_body[None] @ Rs.transpose()
+        Wn = Ws + dt * (Iw.inverse() @ (T - Ws.cross(Iw @ Ws) - prm[None][PRM_GLOBAL_DAMP] * (Iw @ Ws)))
+        for c in ti.static(range(3)):
+            if dof_held[None][c] != 0:
+                Vn[c] = dof_target[None][c]
+            if dof_held[None][3 + c] != 0:
+                Wn[c] = dof_target[None][3 + c]
+        V[None] = Vn
+        W[None] = Wn
+        X[None] = Xs + dt * Vn
+        R[None] = func_orthonormalize(func_rodrigues(Wn * dt) @ Rs)
+        if ti.static(rigid):          # nodes ride on the rim: keep them at its new pose
+            for n in range(n_nodes):
+                rel = R[None] @ u[n]
+                pos[n] = X[None] + rel
+                vel[n] = Vn + Wn.cross(rel)
+
+
+@ti.kernel
+def kernel_tire_energy(
+    nm: ti.i32, rigid: ti.template(), prm: ti.template(), node_mass: ti.template(), u: ti.template(),
+    ec: ti.template(), er: ti.template(), rim_mass: float, rim_inertia_body: ti.template(),
+    X: ti.template(), V: ti.template(), W: ti.template(), R: ti.template(), pos: ti.template(),
+    vel: ti.template(), d: ti.template(), dd: ti.template(), energy_out: ti.template(),
+):
+    """energy_out = (kinetic, elastic potential, ground potential); gravity excluded."""
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        ke = 0.0
+        pe = 0.0
+        ge = 0.0
+        Xs, Vs, Ws, Rs = X[None], V[None], W[None], R[None]
+        p = prm[None]
+        Iw = Rs @ rim_inertia_body[None] @ Rs.transpose()
+        ke = 0.5 * rim_mass * Vs.dot(Vs) + 0.5 * Ws.dot(Iw @ Ws)
+        if ti.static(not rigid):
+            func_deformations(nm, Xs, Vs, Ws, Rs, pos, vel, u, ec, er, d, dd)
+            for n in range(3 * nm):
+                ke += 0.5 * node_mass[n] * vel[n].dot(vel[n])
+            for n in range(2 * nm):
+                pe += 0.5 * (p[PRM_K + 0] * d[n][2] ** 2 + p[PRM_K + 1] * d[n][0] ** 2 + p[PRM_K + 6] * d[n][1] ** 2)
+                b = 2 * nm + n % nm
+                pe += 0.5 * (p[PRM_K + 4] * (d[b][1] - d[n][1]) ** 2 + p[PRM_K + 5] * (d[b][2] - d[n][2]) ** 2
+                             + p[PRM_K + 7] * (d[b][0] - d[n][0]) ** 2)
+            for n in range(3 * nm):
+                m = (n // nm) * nm + (n % nm + 1) % nm
+                pe += 0.5 * (p[PRM_K + 2] * (d[m][2] - d[n][2]) ** 2 + p[PRM_K + 3] * (d[m][0] - d[n][0]) ** 2)
+        for n in range(3 * nm):
+            pen = p[PRM_GROUND_Z] - pos[n][2]
+            if pen > 0.0:
+                ge += 0.5 * p[PRM_GROUND_K] * pen * pen
+        energy_out[None] = ti.Vector([ke, pe, ge])

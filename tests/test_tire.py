@@ -1,0 +1,114 @@
+"""The 3-layer lumped-mass tire and the rigid wheel on rigid ground."""
+import math
+
+import numpy as np
+import pytest
+
+from engine.config import read_yaml
+from engine.tire import Tire, TireSpec, static_load
+
+
+def ltx(repo, **changes):
+    d = read_yaml(repo / "configs/tires/michelin_ltx_at2.yaml")
+    d.update(changes)
+    return TireSpec.model_validate(d)
+
+
+def test_calibrated_ltx_matches_thesis_rigid_ground_deflection(ti64, repo):
+    """Thesis Fig. 3-19: F = 215174 d - 192.64 N, i.e. 24.7 mm at 5128 N and 52.1 mm at 11022 N."""
+    tire = Tire(ltx(repo))
+    for load, measured in ((5128.0, 0.0247), (11022.0, 0.0521)):
+        r = static_load(tire, load)
+        assert r["ground_reaction_n"] == pytest.approx(load, rel=1e-3)
+        assert r["deflection_m"] == pytest.approx(measured, rel=0.05)
+        assert r["contact_length_m"] > 0.05
+
+
+def test_symmetric_load_deforms_sidewalls_identically(ti64, repo):
+    tire = Tire(ltx(repo, masses_per_plane=24))
+    static_load(tire, 4000.0, max_time_s=1.0)
+    tire.step(1, 1e-7)
+    d = tire.deformations()
+    nm = 24
+    left, right = d[:nm], d[nm:2 * nm]
+    scale = np.abs(d).max()
+    assert np.allclose(left[:, [0, 2]], right[:, [0, 2]], atol=1e-9 * scale, rtol=0)
+    assert np.allclose(left[:, 1], -right[:, 1], atol=1e-9 * scale, rtol=0)
+
+
+def test_rigid_motion_develops_no_deformation_forces(ti64, repo):
+    spec = ltx(repo, masses_per_plane=24)
+    tire = Tire(spec)
+    tire.gravity[None] = [0.0, 0.0, 0.0]
+    tire.place(height=2.0, velocity=(3.0, 0.5, -0.2))
+    dt = 0.5 * tire.stable_dt()
+    tire.step(2000, dt, ground=False)
+    assert np.abs(tire.deformations()).max() < 1e-12
+    # spinning too: only the uniform centrifugal stretch, nothing circumferential or lateral
+    omega = 10.0
+    tire.place(height=2.0, velocity=(3.0, 0.0, 0.0), omega=(0.0, omega, 0.0))
+    tire.step(2000, dt, ground=False)
+    d = tire.deformations()
+    m = float(tire.mass_np[0])
+    centrifugal = m * omega ** 2 * spec.unloaded_radius_m
+    k_soft = min(tire.prm.to_numpy()[:8])
+    assert np.abs(d).max() < 5 * centrifugal / k_soft
+    for plane in range(3):
+        radial = d[plane * 24:(plane + 1) * 24, 2]
+        assert np.ptp(radial) <= 0.05 * np.abs(radial).max() + 1e-12
+
+
+def test_undamped_free_vibration_keeps_energy_and_damping_dissipates(ti64, repo):
+    spec = ltx(repo, masses_per_plane=24)
+    undamped = spec.model_validate({**spec.model_dump(),
+                                    "elements": {**spec.elements.model_dump(), "c_fraction": [0.0] * 7}})
+    for tire_spec, damped in ((undamped, False), (spec, True)):
+        tire = Tire(tire_spec)
+        tire.gravity[None] = [0.0, 0.0, 0.0]
+        tire.place(height=2.0)
+        # the rim starts moving against the resting masses: the tire's own (low) modes ring;
+        # the energy of symplectic Euler oscillates by O(omega dt) about a constant
+        tire.V[None] = [0.3, 0.1, 0.5]
+        tire.W[None] = [0.0, 2.0, 0.0]
+        dt = 0.15 * tire.stable_dt()
+        steps = int(round(0.001 / dt)) or 1
+        energies = [tire.energy()["total_j"]]
+        for _ in range(int(1.0 / (steps * dt))):
+            tire.step(steps, dt, ground=False)
+            energies.append(tire.energy()["total_j"])
+        energies = np.array(energies)
+        if damped:
+            assert np.all(np.diff(energies) <= 1e-9 * energies[0]) and energies[-1] < 0.5 * energies[0]
+        else:
+            assert np.max(np.abs(energies / energies[0] - 1)) < 0.01
+
+
+def test_rigid_wheel_nodes_stay_on_rim_while_rolling(ti64, repo):
+    spec = TireSpec.model_validate(read_yaml(repo / "configs/tires/rigid_lugged.yaml"))
+    tire = Tire(spec)
+    tire.place(height=spec.unloaded_radius_m + spec.lug_height_m - 0.005, velocity=(0.5, 0, 0))
+    omega = 0.5 / spec.unloaded_radius_m
+    tire.hold([1, 1, 0, 1, 1, 1], [0.5, 0, 0, 0, omega, 0])
+    dt = 0.5 * tire.stable_dt()
+    contact = []
+    for _ in range(20):
+        tire.step(200, dt)
+        contact.append(tire.contact_total.to_numpy()[2])
+    st = tire.state()
+    rel = st["pos"] - st["X"]
+    assert np.allclose(np.linalg.norm(rel, axis=1), np.linalg.norm(tire.u_np, axis=1), rtol=1e-12, atol=1e-12)
+    assert st["X"][0] > 0.5 * 20 * 200 * dt * 0.99
+    assert max(contact) > 0          # it rolled on the ground (lugs make the contact intermittent)
+
+
+@pytest.mark.parametrize("change,needle", [({"masses_per_plane": 4}, "masses_per_plane"),
+                                           ({"rim_mass_kg": -1.0}, "rim_mass_kg"),
+                                           ({"model": "balloon"}, "model")])
+def test_bad_tire_input(repo, change, needle):
+    from engine.config import ConfigError, validate
+
+    d = read_yaml(repo / "configs/tires/michelin_ltx_at2.yaml")
+    d.update(change)
+    with pytest.raises(ConfigError) as err:
+        validate(TireSpec, d, "michelin_ltx_at2.yaml")
+    assert needle in str(err.value) and "michelin_ltx_at2.yaml" in str(err.value)
