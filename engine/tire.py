@@ -25,6 +25,9 @@ from engine.config import Strict
 from kernels import tire_dynamics as kt
 
 G = 9.80665
+# Order of a passenger/light-truck tire's vertical stiffness: sets only the damping and
+# block length of the static (dynamic-relaxation) solve, never the answer.
+RELAXATION_STIFFNESS_N_M = 2e5
 
 
 class Elements(Strict):
@@ -139,7 +142,7 @@ class Tire:
     """A tire (lumped 3-layer or rigid) and its rim, as Taichi fields.
 
     Attributes:
-        nm: masses per plane (rigid: nodes per row); n_nodes: all nodes.
+        n_nodes: all nodes; nm_kernel: nodes per plane as the kernel sees them (rigid: padded to 3 planes).
         pos, vel: (N,) vec3 node state (world); f_contact: (N,) vec3 ground force per node.
         X, V, W, R: rim position, velocity, angular velocity (world), orientation matrix.
         rim_force, rim_torque: applied on the rim (world).  dof_held / dof_target: drivers.
@@ -153,7 +156,6 @@ class Tire:
         self.rigid = spec.model == "rigid"
         u, ec, er, mass = node_geometry(spec)
         self.n_nodes = len(u)
-        self.nm = spec.masses_per_plane if not self.rigid else self.n_nodes // 3 if self.n_nodes % 3 == 0 else 0
         self.nm_kernel = self.n_nodes // 3 if not self.rigid else (self.n_nodes + 2) // 3
         n_alloc = 3 * self.nm_kernel
         real = self.info.real_np
@@ -204,7 +206,11 @@ class Tire:
         self.prm[None] = p.astype(self.info.real_np)
 
     def place(self, height: float, x: float = 0.0, velocity=(0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0)) -> None:
-        """Put the undeformed tire with its axle at (x, 0, height), moving rigidly."""
+        """Put the undeformed tire with its axle at (x, 0, height), moving rigidly.
+
+        A rigid wheel's nodes are kept on the rim at the end of every sub-step; set its
+        rim state through this method so the nodes start consistent with it.
+        """
         X = np.array([x, 0.0, height])
         V, W = np.array(velocity, float), np.array(omega, float)
         n_alloc = self.pos.shape[0]
@@ -295,7 +301,7 @@ def static_load(tire: Tire, load_n: float, max_time_s: float = 3.0, tol_m: float
     tire.gravity[None] = [0.0, 0.0, 0.0]
     try:
         dt = 0.5 * tire.stable_dt() * math.sqrt(mass_scale)
-        w_vertical = math.sqrt(2e5 / tire.rim_mass)
+        w_vertical = math.sqrt(RELAXATION_STIFFNESS_N_M / tire.rim_mass)
         tire.set_params(global_damping=1.5 * w_vertical)
         tire.place(height=r_contact + 1e-4)
         tire.rim_force[None] = [0.0, 0.0, -float(load_n)]

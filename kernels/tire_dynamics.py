@@ -150,12 +150,7 @@ def kernel_tire_substeps(
         Xs, Vs, Ws, Rs = X[None], V[None], W[None], R[None]
         g = gravity[None]
         n_nodes = 3 * nm
-        if ti.static(rigid):
-            for n in range(n_nodes):
-                rel = Rs @ u[n]
-                pos[n] = Xs + rel
-                vel[n] = Vs + Ws.cross(rel)
-        else:
+        if ti.static(not rigid):       # a rigid wheel's nodes were placed at the end of the last step
             func_deformations(nm, Xs, Vs, Ws, Rs, pos, vel, u, ec, er, d, dd)
             func_element_forces(nm, Rs, prm[None], ec, er, d, dd, f_elem)
         F = rim_force_in[None] + rim_mass * g - prm[None][PRM_GLOBAL_DAMP] * rim_mass * Vs
