@@ -175,6 +175,69 @@ class StressOptions(Strict):
     cutoff: float = Field(1e-3, ge=0.0, lt=1.0, description="point-value cutoff eps of the influence region")
 
 
+# --------------------------------------------------------------------------- tires
+class Elements(Strict):
+    """Element stiffness (N/m) k1..k8 and damping c1..c7 as fractions of stiffness."""
+
+    k1: float = Field(gt=0.0)
+    k2: float = Field(gt=0.0)
+    k3: float = Field(gt=0.0)
+    k4: float = Field(gt=0.0)
+    k5: float = Field(gt=0.0)
+    k6: float = Field(gt=0.0)
+    k7: float = Field(gt=0.0)
+    k8: float = Field(gt=0.0)
+    c_fraction: List[float] = Field(min_length=7, max_length=7,
+                                    description="c1..c7 as fractions of k1, k2, k3, k4, k5, k6, k7 (thesis)")
+
+
+class GroundContact(Strict):
+    """Rigid-ground penalty contact per node."""
+
+    stiffness_n_m: float = Field(2e6, gt=0.0)
+    damping_n_s_m: float = Field(300.0, ge=0.0)
+    friction: float = Field(0.8, ge=0.0)
+    friction_regularisation_m_s: float = Field(1e-3, gt=0.0)
+
+
+class TireSpec(Strict):
+    """A tire file (configs/tires/*.yaml)."""
+
+    name: str
+    model: Literal["lumped_3layer", "rigid"]
+    description: str = ""
+    sources: List[str] = Field(default_factory=list)
+    unloaded_radius_m: float = Field(gt=0.0)
+    width_m: float = Field(gt=0.0)
+    tread_height_m: float = Field(0.0, ge=0.0)
+    tire_mass_kg: float = Field(0.0, ge=0.0)
+    rim_mass_kg: float = Field(gt=0.0)
+    masses_per_plane: int = Field(72, ge=8, le=2000)
+    elements: Optional[Elements] = None
+    element_scale: Dict[str, float] = Field(
+        default_factory=lambda: {"rim": 1.0, "ring": 1.0},
+        description="per-element multipliers: 'rim' scales k1 k2 k7, 'bending' k3 (default: ring), "
+                    "'ring' k4 k5 k6 k8")
+    lug_count: int = Field(0, ge=0)
+    lug_height_m: float = Field(0.0, ge=0.0)
+    lug_width_m: float = Field(0.0, ge=0.0)
+    nodes_across: int = Field(3, ge=1, le=64, description="rigid wheel: node rows across the width")
+    calibration: Optional[Dict] = None
+
+    @model_validator(mode="after")
+    def _needs(self):
+        if self.model == "lumped_3layer":
+            if self.elements is None:
+                raise ValueError("elements: required for model lumped_3layer")
+            if self.tire_mass_kg <= 0.0:
+                raise ValueError("tire_mass_kg: must be > 0 for model lumped_3layer")
+            if self.tread_height_m >= self.unloaded_radius_m:
+                raise ValueError("tread_height_m must be smaller than unloaded_radius_m")
+        if self.lug_count and self.lug_height_m <= 0.0:
+            raise ValueError("lug_height_m: must be > 0 when lug_count > 0")
+        return self
+
+
 class RunOptions(Strict):
     """Backend choices (the CLI flags --arch/--threads/--precision override them)."""
 

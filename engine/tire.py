@@ -14,82 +14,19 @@ dividing by the number of masses in contact).
 from __future__ import annotations
 
 import math
-from typing import Dict, List, Literal, Optional
+from typing import Dict, Optional
 
 import numpy as np
 import taichi as ti
-from pydantic import Field, model_validator
 
 from engine import backend
-from engine.config import Strict
+from engine.config import Elements, GroundContact, TireSpec  # noqa: F401  (re-exported)
 from kernels import tire_dynamics as kt
 
 G = 9.80665
 # Order of a passenger/light-truck tire's vertical stiffness: sets only the damping and
 # block length of the static (dynamic-relaxation) solve, never the answer.
 RELAXATION_STIFFNESS_N_M = 2e5
-
-
-class Elements(Strict):
-    """Element stiffness (N/m) k1..k8 and damping c1..c7 as fractions of stiffness."""
-
-    k1: float = Field(gt=0.0)
-    k2: float = Field(gt=0.0)
-    k3: float = Field(gt=0.0)
-    k4: float = Field(gt=0.0)
-    k5: float = Field(gt=0.0)
-    k6: float = Field(gt=0.0)
-    k7: float = Field(gt=0.0)
-    k8: float = Field(gt=0.0)
-    c_fraction: List[float] = Field(min_length=7, max_length=7,
-                                    description="c1..c7 as fractions of k1, k2, k3, k4, k5, k6, k7 (thesis)")
-
-
-class GroundContact(Strict):
-    """Rigid-ground penalty contact per node."""
-
-    stiffness_n_m: float = Field(2e6, gt=0.0)
-    damping_n_s_m: float = Field(300.0, ge=0.0)
-    friction: float = Field(0.8, ge=0.0)
-    friction_regularisation_m_s: float = Field(1e-3, gt=0.0)
-
-
-class TireSpec(Strict):
-    """A tire file (configs/tires/*.yaml)."""
-
-    name: str
-    model: Literal["lumped_3layer", "rigid"]
-    description: str = ""
-    sources: List[str] = Field(default_factory=list)
-    unloaded_radius_m: float = Field(gt=0.0)
-    width_m: float = Field(gt=0.0)
-    tread_height_m: float = Field(0.0, ge=0.0)
-    tire_mass_kg: float = Field(0.0, ge=0.0)
-    rim_mass_kg: float = Field(gt=0.0)
-    masses_per_plane: int = Field(72, ge=8, le=2000)
-    elements: Optional[Elements] = None
-    element_scale: Dict[str, float] = Field(
-        default_factory=lambda: {"rim": 1.0, "ring": 1.0},
-        description="per-element multipliers: 'rim' scales k1 k2 k7, 'bending' k3 (default: ring), "
-                    "'ring' k4 k5 k6 k8")
-    lug_count: int = Field(0, ge=0)
-    lug_height_m: float = Field(0.0, ge=0.0)
-    lug_width_m: float = Field(0.0, ge=0.0)
-    nodes_across: int = Field(3, ge=1, le=64, description="rigid wheel: node rows across the width")
-    calibration: Optional[Dict] = None
-
-    @model_validator(mode="after")
-    def _needs(self):
-        if self.model == "lumped_3layer":
-            if self.elements is None:
-                raise ValueError("elements: required for model lumped_3layer")
-            if self.tire_mass_kg <= 0.0:
-                raise ValueError("tire_mass_kg: must be > 0 for model lumped_3layer")
-            if self.tread_height_m >= self.unloaded_radius_m:
-                raise ValueError("tread_height_m must be smaller than unloaded_radius_m")
-        if self.lug_count and self.lug_height_m <= 0.0:
-            raise ValueError("lug_height_m: must be > 0 when lug_count > 0")
-        return self
 
 
 def element_values(spec: TireSpec) -> np.ndarray:
@@ -99,7 +36,12 @@ def element_values(spec: TireSpec) -> np.ndarray:
     bend = spec.element_scale.get("bending", ring)
     k = np.array([e.k1 * rim, e.k2 * rim, e.k3 * bend, e.k4 * ring, e.k5 * ring, e.k6 * ring, e.k7 * rim,
                   e.k8 * ring])
-    c = np.array(e.c_fraction) * k[:7]
+    # Each damper takes its fraction of the spring it sits beside (kernel order c1..c7:
+    # rim radial k1, rim circumferential k2, side-belt lateral k5, ring circumferential
+    # k4, side-belt radial k6, side-belt circumferential k8, rim lateral k7).  Taking
+    # c3 = 0.01 k3 literally would put the stiff bending spring's value on the soft
+    # lateral element (relaxation time ~1 s after calibration), which no tire has.
+    c = np.array(e.c_fraction) * k[[0, 1, 4, 3, 5, 7, 6]]
     return k, c
 
 
@@ -136,6 +78,36 @@ def node_geometry(spec: TireSpec):
         ec.append(e_c)
         er.append(e_r)
     return np.array(u), np.array(ec), np.array(er), mass
+
+
+def stable_time_step(spec: TireSpec, ground: Optional[GroundContact] = None) -> float:
+    """Largest stable and energy-consistent time step of the tire (s).
+
+    Two limits, the smaller wins: the elastic one, 0.9 x 2 / omega_max with a
+    Gershgorin bound on K / m (the ground's explicit penalty damping shortens it by
+    sqrt(1 + zeta^2) - zeta); and the damping one, 0.9 m / c_node, above which the
+    explicit part of the element damping (neighbours' velocities) overshoots.  Each
+    node's own damping is implicit (kernels.tire_dynamics.func_self_damping), which
+    is what lifts the second limit well above the fully explicit m / (2 c_node).
+    """
+    g = ground or GroundContact()
+    if spec.model == "rigid":
+        rim_mass = spec.rim_mass_kg + spec.tire_mass_kg
+        return 0.9 * 2.0 / math.sqrt(g.stiffness_n_m * 4 / rim_mass)
+    k1, k2, k3, k4, k5, k6, k7, k8 = element_values(spec)[0]
+    m = spec.tire_mass_kg / (3 * spec.masses_per_plane)
+    side = max(k1 + 4 * k3 + 2 * k6, k2 + 4 * k4 + 2 * k8, k7 + 2 * k5)
+    belt = max(4 * k3 + 4 * k6, 4 * k4 + 4 * k8, 4 * k5)
+    w = math.sqrt((max(side, belt) + g.stiffness_n_m) / m)
+    zeta = g.damping_n_s_m / (2.0 * m * w)
+    elastic = 0.9 * 2.0 / w * (math.sqrt(1 + zeta ** 2) - zeta)
+    # The neighbours' damping is explicit (a Jacobi split): beyond dt ~ m / c the split
+    # flips the sign of the relative velocity each step and pumps energy into the
+    # stiff modes; stay below it (same per-node coefficients as func_self_damping).
+    c1, c2, c3, c4, c5, c6, c7 = element_values(spec)[1]
+    c_node = max(c2 + 2 * c4 + c6, c7 + c3, c1 + c5, 2 * c4 + 2 * c6, 2 * c3, 2 * c5)
+    damping = 0.9 * m / c_node if c_node > 0 else math.inf
+    return min(elastic, damping)
 
 
 class Tire:
@@ -234,22 +206,7 @@ class Tire:
         self.dof_target[None] = list(target) if target is not None else [0.0] * 6
 
     def stable_dt(self) -> float:
-        """Largest stable explicit time step: 2 / omega_max with a Gershgorin bound (x 0.9)."""
-        kg = (self.ground or GroundContact()).stiffness_n_m
-        if self.rigid:
-            return 0.9 * 2.0 / math.sqrt(kg * 4 / self.rim_mass)
-        k, c = element_values(self.spec)
-        k1, k2, k3, k4, k5, k6, k7, k8 = k
-        c1, c2, c3, c4, c5, c6, c7 = c
-        m = float(self.mass_np[0])
-        side = max(k1 + 4 * k3 + 2 * k6, k2 + 4 * k4 + 2 * k8, k7 + 2 * k5)
-        belt = max(4 * k3 + 4 * k6, 4 * k4 + 4 * k8, 4 * k5)
-        w = math.sqrt((max(side, belt) + kg) / m)
-        g = self.ground or GroundContact()
-        c_side = max(c1 + 2 * c5, c2 + 4 * c4 + 2 * c6, c7 + 2 * c3)
-        c_belt = max(4 * c5, 4 * c4 + 4 * c6, 4 * c3)
-        zeta = (max(c_side, c_belt) + g.damping_n_s_m) / (2.0 * m * w)   # damping shortens the limit
-        return 0.9 * 2.0 / w * (math.sqrt(1 + zeta ** 2) - zeta)
+        return stable_time_step(self.spec, self.ground)
 
     # ------------------------------------------------------------------ stepping
     def step(self, n_sub: int, dt: float, ground: bool = True) -> None:
@@ -260,10 +217,12 @@ class Tire:
                                 self.X, self.V, self.W, self.R, self.pos, self.vel, self.d, self.dd,
                                 self.f_elem, self.f_contact, self.contact_total)
 
-    def energy(self) -> Dict[str, float]:
-        kt.kernel_tire_energy(self.nm_kernel, self.rigid, self.prm, self.node_mass, self.u, self.ec, self.er,
-                              self.rim_mass, self.inertia, self.X, self.V, self.W, self.R, self.pos, self.vel,
-                              self.d, self.dd, self.energy_out)
+    def energy(self, dt: float = 0.0, ground: bool = True) -> Dict[str, float]:
+        """Kinetic, elastic and ground-penalty energy (J); pass the run's ``dt`` to measure
+        at the positions' time (see kernels.tire_dynamics.kernel_tire_energy)."""
+        kt.kernel_tire_energy(0.5 * float(dt), self.nm_kernel, self.rigid, ground, self.prm, self.node_mass,
+                              self.u, self.ec, self.er, self.rim_mass, self.inertia, self.X, self.V, self.W,
+                              self.R, self.pos, self.vel, self.d, self.dd, self.f_elem, self.energy_out)
         e = self.energy_out.to_numpy().astype(np.float64)
         return {"kinetic_j": e[0], "elastic_j": e[1], "ground_j": e[2], "total_j": float(e.sum())}
 

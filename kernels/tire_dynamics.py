@@ -19,7 +19,8 @@ relative positions (velocities), so the rim receives exactly the reaction: force
 keeps its energy (up to the integrator's bounded oscillation).
 
 Ground: a rigid plane z = ground_z with penalty stiffness/damping per node and
-regularised Coulomb friction.  Integration: symplectic Euler for nodes and rim; rim
+regularised Coulomb friction.  Integration: symplectic Euler for nodes and rim, each
+node's own element damping implicit (func_self_damping); rim
 orientation by the exact rotation of w dt (Rodrigues) and re-orthonormalisation.
 Rim DOFs (world x, y, z, rot x, rot y, rot z) may each be free or held at a prescribed
 velocity (drivers).  ``rigid`` (static) makes the nodes follow the rim: a rigid wheel,
@@ -116,6 +117,24 @@ def func_element_forces(nm: ti.i32, R, prm, ec, er, d, dd, f_out):
 
 
 @ti.func
+def func_self_damping(plane, prm):
+    """Coefficients (c, y, r) with which a node's own velocity enters its element damping.
+
+    They are exactly diagonal in the node's local frame.  Integrating that part
+    implicitly, dv = dt F / (m + dt D) per local component, removes the damping limit
+    on the time step (the thesis' c = 0.01 k gives c / m ~ 1e5 / s per node, which would
+    cap an explicit step near m / c ~ 3 us); the coupling to neighbours stays explicit,
+    which is a Jacobi split of a diagonally dominant damping matrix and stable for any dt.
+    """
+    d = ti.Vector([prm[PRM_C + 1] + 2.0 * prm[PRM_C + 3] + prm[PRM_C + 5],    # c2 + 2 c4 + c6
+                   prm[PRM_C + 6] + prm[PRM_C + 2],                             # c7 + c3
+                   prm[PRM_C + 0] + prm[PRM_C + 4]])                            # c1 + c5
+    if plane == 2:
+        d = ti.Vector([2.0 * prm[PRM_C + 3] + 2.0 * prm[PRM_C + 5], 2.0 * prm[PRM_C + 2], 2.0 * prm[PRM_C + 4]])
+    return d
+
+
+@ti.func
 def func_ground_force(p, v, prm):
     f = ti.Vector([0.0, 0.0, 0.0])
     pen = prm[PRM_GROUND_Z] - p[2]
@@ -169,11 +188,18 @@ def kernel_tire_substeps(
                 T += mc
             else:
                 fe = f_elem[n]
-                F -= fe
-                T -= rel.cross(fe)
                 m = node_mass[n]
                 acc = (fe + fc) / m + g - prm[None][PRM_GLOBAL_DAMP] * vel[n]
-                vel[n] += dt * acc
+                # the node's own element damping implicitly (see func_self_damping)
+                Ec, Ey, Er = func_axes(Rs, ec[n], er[n])
+                a_loc = func_local(Rs, ec[n], er[n], acc)
+                D = func_self_damping(n // nm, prm[None])
+                dv = dt * a_loc * m / (m + dt * D)
+                vel[n] += dv[0] * Ec + dv[1] * Ey + dv[2] * Er
+                # the rim takes the reaction of the element force the node actually felt
+                fe_eff = fe - (D[0] * dv[0] * Ec + D[1] * dv[1] * Ey + D[2] * dv[2] * Er)
+                F -= fe_eff
+                T -= rel.cross(fe_eff)
                 pos[n] += dt * vel[n]
         contact_total_out[None] = ctot
         # rim: translation and rotation, held DOFs take their target velocity
@@ -198,12 +224,19 @@ def kernel_tire_substeps(
 
 @ti.kernel
 def kernel_tire_energy(
-    nm: ti.i32, rigid: ti.template(), prm: ti.template(), node_mass: ti.template(), u: ti.template(),
-    ec: ti.template(), er: ti.template(), rim_mass: float, rim_inertia_body: ti.template(),
-    X: ti.template(), V: ti.template(), W: ti.template(), R: ti.template(), pos: ti.template(),
-    vel: ti.template(), d: ti.template(), dd: ti.template(), energy_out: ti.template(),
+    half_dt: float, nm: ti.i32, rigid: ti.template(), ground: ti.template(), prm: ti.template(),
+    node_mass: ti.template(), u: ti.template(), ec: ti.template(), er: ti.template(), rim_mass: float,
+    rim_inertia_body: ti.template(), X: ti.template(), V: ti.template(), W: ti.template(), R: ti.template(),
+    pos: ti.template(), vel: ti.template(), d: ti.template(), dd: ti.template(), f_elem: ti.template(),
+    energy_out: ti.template(),
 ):
-    """energy_out = (kinetic, elastic potential, ground potential); gravity excluded."""
+    """energy_out = (kinetic, elastic potential, ground potential); gravity excluded.
+
+    The stepper's velocities live half a step behind the positions (symplectic Euler is
+    leapfrog); ``half_dt`` = dt / 2 kicks them forward to the positions' time with the
+    current forces, which makes the measured energy of an undamped run conserved to
+    O(dt^2) instead of oscillating by O(omega dt).  Pass 0 for the raw velocities.
+    """
     ti.loop_config(serialize=True)
     for _ in range(1):
         ke = 0.0
@@ -211,12 +244,32 @@ def kernel_tire_energy(
         ge = 0.0
         Xs, Vs, Ws, Rs = X[None], V[None], W[None], R[None]
         p = prm[None]
-        Iw = Rs @ rim_inertia_body[None] @ Rs.transpose()
-        ke = 0.5 * rim_mass * Vs.dot(Vs) + 0.5 * Ws.dot(Iw @ Ws)
+        F = ti.Vector([0.0, 0.0, 0.0])
+        T = ti.Vector([0.0, 0.0, 0.0])
         if ti.static(not rigid):
             func_deformations(nm, Xs, Vs, Ws, Rs, pos, vel, u, ec, er, d, dd)
-            for n in range(3 * nm):
-                ke += 0.5 * node_mass[n] * vel[n].dot(vel[n])
+            for n in range(3 * nm):      # the kick uses the conservative (spring) forces only
+                dd[n] = ti.Vector([0.0, 0.0, 0.0])
+            func_element_forces(nm, Rs, p, ec, er, d, dd, f_elem)
+        for n in range(3 * nm):
+            fc = ti.Vector([0.0, 0.0, 0.0])
+            if ti.static(ground):
+                fc = func_ground_force(pos[n], ti.Vector([0.0, 0.0, 0.0]), p)
+            rel = pos[n] - Xs
+            if ti.static(rigid):
+                F += fc
+                T += rel.cross(fc)
+            else:
+                fe = f_elem[n]
+                F -= fe
+                T -= rel.cross(fe)
+                v = vel[n] + half_dt * (fe + fc) / node_mass[n]
+                ke += 0.5 * node_mass[n] * v.dot(v)
+        Iw = Rs @ rim_inertia_body[None] @ Rs.transpose()
+        Vh = Vs + half_dt * F / rim_mass
+        Wh = Ws + half_dt * (Iw.inverse() @ T)
+        ke += 0.5 * rim_mass * Vh.dot(Vh) + 0.5 * Wh.dot(Iw @ Wh)
+        if ti.static(not rigid):
             for n in range(2 * nm):
                 pe += 0.5 * (p[PRM_K + 0] * d[n][2] ** 2 + p[PRM_K + 1] * d[n][0] ** 2 + p[PRM_K + 6] * d[n][1] ** 2)
                 b = 2 * nm + n % nm

@@ -59,28 +59,42 @@ def test_rigid_motion_develops_no_deformation_forces(ti64, repo):
 
 
 def test_undamped_free_vibration_keeps_energy_and_damping_dissipates(ti64, repo):
+    """At the runs' dt (half the stable limit): energy within 1 % undamped; damped, it decays.
+
+    The energy is measured at the positions' time (half-kicked velocities); what is left
+    of its oscillation is O((omega dt)^2), so
+    "decays monotonically" is checked up to that oscillation, measured on the undamped
+    twin: no rise above it, and a fall to the rigid-body part (rim motion) by the end.
+    """
     spec = ltx(repo, masses_per_plane=24)
     undamped = spec.model_validate({**spec.model_dump(),
                                     "elements": {**spec.elements.model_dump(), "c_fraction": [0.0] * 7}})
+    runs = {}
     for tire_spec, damped in ((undamped, False), (spec, True)):
         tire = Tire(tire_spec)
         tire.gravity[None] = [0.0, 0.0, 0.0]
         tire.place(height=2.0)
-        # the rim starts moving against the resting masses: the tire's own (low) modes ring;
-        # the energy of symplectic Euler oscillates by O(omega dt) about a constant
+        # the rim starts moving against the resting masses: the tire's own modes ring
         tire.V[None] = [0.3, 0.1, 0.5]
         tire.W[None] = [0.0, 2.0, 0.0]
-        dt = 0.15 * tire.stable_dt()
-        steps = int(round(0.001 / dt)) or 1
-        energies = [tire.energy()["total_j"]]
+        dt = 0.5 * tire.stable_dt()
+        steps = max(1, int(round(0.001 / dt)))
+        energies = [tire.energy(dt, ground=False)["total_j"]]
         for _ in range(int(1.0 / (steps * dt))):
             tire.step(steps, dt, ground=False)
-            energies.append(tire.energy()["total_j"])
-        energies = np.array(energies)
-        if damped:
-            assert np.all(np.diff(energies) <= 1e-9 * energies[0]) and energies[-1] < 0.5 * energies[0]
-        else:
-            assert np.max(np.abs(energies / energies[0] - 1)) < 0.01
+            energies.append(tire.energy(dt, ground=False)["total_j"])
+        runs[damped] = np.array(energies)
+    e_free, e_damped = runs[False], runs[True]
+    wobble = np.max(np.abs(e_free - e_free[0]))
+    assert wobble < 0.01 * e_free[0]
+    running_min = np.minimum.accumulate(e_damped)
+    assert np.all(e_damped - running_min <= wobble)
+    # momentum is conserved: what the damping cannot take is the whole tire's translation
+    # at the common velocity m_rim V0 / m_total (plus some of the spin)
+    total = spec.rim_mass_kg + spec.tire_mass_kg
+    rigid_part = 0.5 * spec.rim_mass_kg ** 2 * (0.3 ** 2 + 0.1 ** 2 + 0.5 ** 2) / total
+    assert rigid_part < e_damped[-1] < 0.5 * e_damped[0]
+    assert e_damped[-1] - e_damped[len(e_damped) // 2] < 1e-6 * e_damped[0] + wobble
 
 
 def test_rigid_wheel_nodes_stay_on_rim_while_rolling(ti64, repo):
