@@ -152,8 +152,8 @@ class TerrainGrid(Strict):
     spacing_m: float = Field(gt=0.0, description="column spacing (square columns)")
     depth_m: float = Field(gt=0.0, description="soil depth modelled below z = 0")
     cells_per_column: int = Field(ge=1, le=400)
-    origin_m: Optional[Tuple[float, float]] = Field(
-        None, description="(x, y) of the grid corner; default centres the grid on (0, 0)")
+    origin_m: Optional[List[float]] = Field(
+        None, min_length=2, max_length=2, description="(x, y) of the grid corner; default centres the grid on (0, 0)")
 
     @property
     def shape(self) -> Tuple[int, int, int]:
@@ -288,8 +288,141 @@ class PlateScenario(Strict):
     figures: bool = True
 
 
-SCENARIO_KINDS = {"plate_load": PlateScenario}
-NAMED_REFERENCES = {"soil": "soils"}   # scenario keys that may name a file in configs/<folder>/
+class StaticLoadScenario(Strict):
+    """``kind: static_load``: the rim loaded vertically onto rigid ground until at rest."""
+
+    kind: Literal["static_load"]
+    description: str = ""
+    tire: TireSpec
+    loads_n: List[float] = Field(min_length=1, description="vertical rim loads, one static solve each")
+    ground: GroundContact = GroundContact()
+    measured_deflection_m: Optional[List[float]] = Field(
+        None, description="measured deflection at each load, for the comparison in summary.json")
+    dt_s: Optional[float] = Field(None, gt=0.0, description="relaxation step (default half the stable limit)")
+    run: RunOptions = RunOptions()
+    figures: bool = True
+
+    @field_validator("loads_n")
+    @classmethod
+    def _loads_positive(cls, v):
+        if any(f <= 0.0 for f in v):
+            raise ValueError("every load must be > 0")
+        return v
+
+    @model_validator(mode="after")
+    def _measured_matches(self):
+        if self.measured_deflection_m is not None and len(self.measured_deflection_m) != len(self.loads_n):
+            raise ValueError("measured_deflection_m must have one value per entry of loads_n")
+        return self
+
+
+class Drivers(Strict):
+    """What a phase imposes on the wheel (MODEL section 2.3 for the slip definitions).
+
+    vertical: ``load`` applies a vertical force so that the wheel's weight plus it
+    equals ``vertical_load_n``; ``speed`` holds the axle's vertical velocity;
+    ``height`` servoes the axle to ``height_m`` at up to ``height_approach_m_s``.
+    spin: ``slip_ratio`` holds omega = V / (R_e (1 - s)) (s >= 0) or V (1 + s) / R_e
+    (s < 0); ``omega`` holds ``wheel_omega_rad_s``; ``torque`` applies
+    ``driving_torque_nm`` with the spin free; ``free`` is torque 0.  The wheel heading is
+    turned by -slip_angle so that alpha = atan(V_y / V_x) in the wheel frame; camber
+    tilts the spin axis about the heading.
+    """
+
+    vertical: Literal["load", "speed", "height"] = "load"
+    vertical_load_n: float = Field(4000.0, ge=0.0, description="total wheel load, weight included")
+    vertical_speed_m_s: float = Field(0.0, description="held axle vertical speed (up +)")
+    height_m: Optional[float] = Field(None, description="axle height target (vertical: height)")
+    height_approach_m_s: float = Field(0.05, gt=0.0)
+    forward_speed_m_s: float = Field(0.0, ge=0.0, description="carriage speed along world x")
+    spin: Literal["slip_ratio", "omega", "torque", "free"] = "slip_ratio"
+    slip_ratio: float = Field(0.0, ge=-1.0, lt=1.0)
+    wheel_omega_rad_s: float = 0.0
+    driving_torque_nm: float = 0.0
+    slip_angle_deg: float = Field(0.0, gt=-89.0, lt=89.0)
+    camber_deg: float = Field(0.0, ge=-45.0, le=45.0)
+    rolling_radius_m: Optional[float] = Field(None, gt=0.0, description="R_e of the slip ratio (default R_u)")
+
+    @model_validator(mode="after")
+    def _height_given(self):
+        if self.vertical == "height" and self.height_m is None:
+            raise ValueError("height_m: required when vertical is 'height'")
+        return self
+
+
+class Phase(Strict):
+    """A stretch of a wheel run with fixed drivers."""
+
+    name: str = "phase"
+    duration_s: float = Field(gt=0.0)
+    drivers: Drivers
+
+
+class ContactOptions(Strict):
+    """Tire-soil contact per node (MODEL section 3)."""
+
+    normal_law: Literal["penalty", "bekker", "grahn"] = "bekker"
+    penalty_stiffness_pa_m: float = Field(2e6, gt=0.0, description="k_n of the penalty law, Pa per m")
+    penalty_damping_pa_s_m: float = Field(0.0, ge=0.0)
+    bekker_width_m: Optional[float] = Field(None, gt=0.0, description="b of k_c/b (default tire width)")
+    grahn_velocity_exponent: float = Field(0.1, ge=0.0, description="k = k_s (dz/dt / v_ref)^a")
+    grahn_reference_speed_m_s: float = Field(1e-3, gt=0.0, description="below it Grahn falls back to Bekker")
+    unloading: Literal["wong", "plastic"] = Field(
+        "wong", description="wong: p = p_u - k_u (z_u - z); plastic: no rebound (Bekker's closed forms)")
+    shear: bool = True
+    bulldozing: bool = True
+
+
+class Coupling(Strict):
+    """Staggered tire-terrain coupling (MODEL section 1)."""
+
+    terrain: bool = Field(True, description="compute subsoil stress, compaction and energy")
+    terrain_feedback: bool = Field(True, description="contact sees the compacted surface")
+    terrain_dt_s: float = Field(0.002, gt=0.0, description="terrain update interval (forces averaged over it)")
+    cap_at_contact_pressure: bool = True
+
+
+class WheelScenario(Strict):
+    """``kind: wheel``: a tire or rigid wheel on the soil, through phases, over passes."""
+
+    kind: Literal["wheel"]
+    description: str = ""
+    tire: TireSpec
+    soil: Soil
+    terrain: TerrainGrid
+    stress: StressOptions = StressOptions()
+    contact: ContactOptions = ContactOptions()
+    coupling: Coupling = Coupling()
+    run: RunOptions = RunOptions()
+    tire_dt_s: Optional[float] = Field(None, gt=0.0, description="tire sub-step (default half the limit)")
+    start_x_m: float = Field(0.0, description="axle x at the start of each pass")
+    start_clearance_m: float = Field(0.002, ge=0.0, description="gap above the surface at placement")
+    phases: List[Phase] = Field(min_length=1)
+    passes: int = Field(1, ge=1, le=50)
+    steady_window_s: Optional[float] = Field(None, gt=0.0,
+                                             description="steady means over the last this many s of each pass "
+                                                         "(default: the second half of the last phase)")
+    snapshot_times_s: List[float] = Field(default_factory=list, description="contact-pressure snapshots")
+    terrain_state: Optional[str] = Field(None, description="fields.npz of an earlier run to start from")
+    figures: bool = True
+
+    @model_validator(mode="before")
+    @classmethod
+    def _phase_drivers(cls, data):
+        """Each phase's drivers default to the scenario-level ``drivers`` block."""
+        if isinstance(data, dict) and isinstance(data.get("phases"), list):
+            base = data.pop("drivers", None) or {}
+            phases = []
+            for ph in data["phases"]:
+                if isinstance(ph, dict):
+                    ph = {**ph, "drivers": {**base, **(ph.get("drivers") or {})}}
+                phases.append(ph)
+            data = {**data, "phases": phases}
+        return data
+
+
+SCENARIO_KINDS = {"plate_load": PlateScenario, "static_load": StaticLoadScenario, "wheel": WheelScenario}
+NAMED_REFERENCES = {"soil": "soils", "tire": "tires"}   # keys that may name a file in configs/<folder>/
 
 
 # --------------------------------------------------------------------------- loading
@@ -307,7 +440,7 @@ def _resolve_named(data: Dict[str, Any], key: str, folder: str, source: Path) ->
         if c.suffix in (".yaml", ".yml") and c.is_file():
             data[key] = read_yaml(c)
             return
-    names = soil_names() if folder == "soils" else sorted(p.stem for p in (CONFIG_ROOT / folder).glob("*.yaml"))
+    names = sorted(p.stem for p in (CONFIG_ROOT / folder).glob("*.yaml"))
     raise ConfigError(f"{source}: {key}: unknown {key} {ref!r} (expected one of {', '.join(names)} or a YAML path)")
 
 

@@ -78,6 +78,9 @@ class RunDirectory:
     def write_yaml(self, name: str, data: Dict[str, Any]) -> None:
         _atomic_bytes(self._file(name), yaml.safe_dump(_jsonable(data), sort_keys=False).encode())
 
+    def write_text(self, name: str, text: str) -> None:
+        _atomic_bytes(self._file(name), text.encode())
+
     def write_json(self, name: str, data: Dict[str, Any]) -> None:
         _atomic_bytes(self._file(name), (json.dumps(_jsonable(data), indent=2) + "\n").encode())
 

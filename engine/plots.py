@@ -143,3 +143,131 @@ def plot_plate_run(run_dir: Path, summary: Dict, timeseries: np.ndarray, fields:
     save(figure_map(fields, drop, "surface drop", "mm", f"Plate imprint on {soil} after the last cycle"),
          "map_surface_drop.png")
     plt.close("all")
+
+
+# --------------------------------------------------------------------------- tire on rigid ground
+def figure_static_nodes(undeformed: np.ndarray, deformed: np.ndarray, load_n: float, title: str):
+    """Side view (x, z) of the node places before and after loading (thesis Figs. 4-3, 4-6)."""
+    fig, ax = plt.subplots(figsize=(6.5, 6.0), constrained_layout=True)
+    ax.plot(undeformed[:, 0] * 1e3, undeformed[:, 2] * 1e3, "o", ms=2.5, mfc="none", color="0.55",
+            label="undeformed")
+    ax.plot(deformed[:, 0] * 1e3, deformed[:, 2] * 1e3, ".", ms=3.0, color="C3", label=f"loaded, {load_n:.0f} N")
+    ax.axhline(0.0, color="k", lw=0.8)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("z [mm]")
+    ax.legend(fontsize=8, loc="upper right")
+    ax.grid(alpha=0.3)
+    ax.set_title(title)
+    return fig
+
+
+def figure_contact_forces(x: np.ndarray, fz: np.ndarray, planes: np.ndarray, load_n: float, title: str):
+    """Vertical ground force per node against x, by plane."""
+    fig, ax = plt.subplots(figsize=(7, 3.8), constrained_layout=True)
+    names = {0: "left sidewall", 1: "right sidewall", 2: "belt / tread"}
+    for p in np.unique(planes):
+        sel = (planes == p) & (fz > 0)
+        order = np.argsort(x[sel])
+        ax.plot(x[sel][order] * 1e3, fz[sel][order], "o-", ms=3, label=names.get(int(p), f"row {p}"))
+    ax.set_xlabel("node x [mm]")
+    ax.set_ylabel("vertical contact force per node [N]")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    ax.set_title(f"{title} ({load_n:.0f} N)")
+    return fig
+
+
+def figure_load_deflection(loads: Sequence[float], model: Sequence[float], measured: Optional[Sequence[float]],
+                           title: str):
+    fig, ax = plt.subplots(figsize=(6, 4), constrained_layout=True)
+    ax.plot(np.array(model) * 1e3, loads, "o-", label="terratire")
+    if measured:
+        ax.plot(np.array(measured) * 1e3, loads, "s--", label="measured")
+    ax.set_xlabel("deflection [mm]")
+    ax.set_ylabel("vertical load [N]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(title)
+    return fig
+
+
+def plot_static_run(run_dir: Path, summary: Dict, timeseries: np.ndarray, fields: Dict[str, np.ndarray],
+                    save) -> None:
+    last = len(summary["loads"]) - 1
+    load = summary["loads"][last]["load_n"]
+    tire = summary.get("tire", "")
+    save(figure_static_nodes(fields["undeformed"], fields[f"deformed_{last}"], load,
+                             f"{tire} on rigid ground: node places"), "static_nodes.png")
+    planes = fields["node_plane"]
+    save(figure_contact_forces(fields[f"deformed_{last}"][:, 0], fields[f"contact_force_{last}"][:, 2], planes,
+                               load, f"{tire}: contact force per node"), "static_contact_forces.png")
+    save(figure_load_deflection([r["load_n"] for r in summary["loads"]],
+                                [r["deflection_m"] for r in summary["loads"]],
+                                summary.get("measured_deflection_m"), f"{tire}: rigid-ground load-deflection"),
+         "static_load_deflection.png")
+    plt.close("all")
+
+
+# --------------------------------------------------------------------------- wheel runs
+def figure_time_histories(columns: Sequence[str], table: np.ndarray, title: str):
+    """Forces, torque, sinkage and soil power against time."""
+    c = {n: i for i, n in enumerate(columns)}
+    t = table[:, c["t_s"]]
+    fig, axes = plt.subplots(4, 1, figsize=(8, 9), sharex=True, constrained_layout=True)
+    for name, lab in (("fx_n", "Fx drawbar pull"), ("fy_n", "Fy lateral"), ("fz_n", "Fz vertical")):
+        axes[0].plot(t, table[:, c[name]] / 1e3, label=lab)
+    axes[0].set_ylabel("force [kN]")
+    axes[1].plot(t, table[:, c["my_nm"]], label="driving torque My")
+    axes[1].plot(t, table[:, c["mz_nm"]], label="aligning moment Mz")
+    axes[1].set_ylabel("moment [N m]")
+    for name, lab in (("sinkage_left_m", "sinkage left"), ("sinkage_right_m", "sinkage right"),
+                      ("sinkage_belt_m", "sinkage belt"), ("rut_depth_m", "rut behind wheel")):
+        axes[2].plot(t, table[:, c[name]] * 1e3, label=lab)
+    axes[2].set_ylabel("depth [mm]")
+    axes[3].plot(t, table[:, c["soil_power_w"]], label="soil deformation power")
+    axes[3].set_ylabel("power [W]")
+    axes[3].set_xlabel("time [s]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="best")
+    axes[0].set_title(title)
+    return fig
+
+
+def figure_contact_patch(pos: np.ndarray, pressure: np.ndarray, title: str):
+    """Plan view of the per-node contact pressure (thesis Fig. 4-10)."""
+    on = pressure > 0
+    fig, ax = plt.subplots(figsize=(6.5, 4.5), constrained_layout=True)
+    if on.any():
+        sc = ax.scatter(pos[on, 0] * 1e3, pos[on, 1] * 1e3, c=pressure[on] / 1e3, s=28, cmap="plasma")
+        fig.colorbar(sc, ax=ax, label="contact pressure [kPa]")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [mm]")
+    ax.set_ylabel("y [mm]")
+    ax.grid(alpha=0.3)
+    ax.set_title(title)
+    return fig
+
+
+def plot_wheel_run(run_dir: Path, summary: Dict, columns: Sequence[str], timeseries: np.ndarray,
+                   fields: Dict[str, np.ndarray], snapshots: Optional[Dict[str, np.ndarray]], save) -> None:
+    what = f"{summary.get('tire', '')} on {summary.get('soil', '')}"
+    save(figure_time_histories(columns, timeseries, f"{what}: time histories"), "time_histories.png")
+    if snapshots is not None and len(snapshots.get("t_s", [])):
+        k = len(snapshots["t_s"]) - 1
+        save(figure_contact_patch(snapshots["pos"][k], snapshots["pressure"][k],
+                                  f"{what}: contact pressure at t = {snapshots['t_s'][k]:.2f} s"),
+             "contact_patch.png")
+    save(figure_map(fields, fields["rut_depth"] * 1e3, "rut depth", "mm", f"{what}: rut depth after the run",
+                    cmap="cividis"), "map_rut_depth.png")
+    if "density_change" in fields:
+        dx, _, h0 = fields["grid_spacing"]
+        save(figure_map(fields, fields["density_change"].max(axis=2), "largest density increase in the column",
+                        "kg/m$^3$", f"{what}: density increase"), "map_density_increase.png")
+        save(figure_map(fields, fields["energy"].sum(axis=2) / (dx * dx), "depth-integrated deformation energy",
+                        "J/m$^2$", f"{what}: soil deformation energy", cmap="inferno"), "map_energy.png")
+        save(figure_sections(fields, f"{what}: section along the track (y = 0) after the run"), "section_x.png")
+        save(figure_sections(fields, f"{what}: section across the track (grid centre)", axis="y"),
+             "section_y.png")
+    plt.close("all")

@@ -38,6 +38,15 @@ def run_scenario(path, overrides: Optional[List[str]] = None, out: Optional[Path
                  precision: Optional[str] = None) -> Dict:
     """Run the scenario at ``path``; returns ``{"run_dir", "summary", "meta"}``."""
     sc, resolved = load_scenario(path, list(overrides or []) + backend_overrides(arch, threads, precision))
+    # refuse a tire dt above its stability limit before anything is written
+    if sc.kind == "wheel":
+        from engine.simulation import tire_time_step
+
+        tire_time_step(sc, str(path))
+    elif sc.kind == "static_load":
+        from engine.tire import check_static_dt
+
+        check_static_dt(sc, str(path))
     info = backend.init(sc.run.arch, sc.run.threads, sc.run.precision)
     run_dir = RunDirectory(out if out is not None else default_out_dir(sc.kind))
     if sc.kind == "plate_load":
@@ -50,15 +59,31 @@ def run_scenario(path, overrides: Optional[List[str]] = None, out: Optional[Path
         run_dir.write_npz("fields.npz", res["fields"][0])
         for k, extra in enumerate(res["fields"][1:], start=1):
             run_dir.write_npz(f"fields_plate{k}.npz", extra)
-        run_dir.write_json("summary.json", summary)
-        meta = meta_record(info, res["sim_time_s"], res["wall_time_s"], sc.kind, {"steps": res["n_steps"]})
-        run_dir.write_json("meta.json", meta)
-        if sc.figures:
-            from engine.plots import plot_plate_run
+    elif sc.kind == "static_load":
+        from engine.tire import STATIC_COLUMNS, run_static_load
 
-            plot_plate_run(run_dir.path, summary, res["timeseries"], res["fields"][0], run_dir.save_figure)
+        res = run_static_load(sc, str(path))
+        summary = res["summary"]
+        run_dir.write_yaml("config.yaml", resolved)
+        run_dir.write_csv("timeseries.csv", STATIC_COLUMNS, res["timeseries"])
+        run_dir.write_npz("fields.npz", res["fields"])
+    elif sc.kind == "wheel":
+        from engine.simulation import WHEEL_COLUMNS, run_wheel
+
+        res = run_wheel(sc, str(path), quiet=quiet)
+        summary = res["summary"]
+        run_dir.write_yaml("config.yaml", resolved)
+        run_dir.write_csv("timeseries.csv", WHEEL_COLUMNS, res["timeseries"])
+        run_dir.write_npz("fields.npz", res["fields"])
+        if res["snapshots"]:
+            run_dir.write_npz("contact_snapshots.npz", snapshot_arrays(res["snapshots"]))
     else:  # pragma: no cover - guarded by config validation
         raise ValueError(sc.kind)
+    run_dir.write_json("summary.json", summary)
+    meta = meta_record(info, res["sim_time_s"], res["wall_time_s"], sc.kind, {"steps": res["n_steps"]})
+    run_dir.write_json("meta.json", meta)
+    if sc.figures:
+        plot_run(run_dir, sc.kind, summary, res["timeseries"], res["fields"], res.get("snapshots"))
     return {"run_dir": run_dir.path, "summary": summary, "meta": meta, "files": run_dir.written}
 
 
@@ -80,13 +105,38 @@ def load_run(run_dir: Path) -> Dict:
     return out
 
 
+def snapshot_arrays(snapshots: List[Dict]) -> Dict[str, np.ndarray]:
+    """Contact-pressure snapshots as stacked arrays (t_s, pass, pos, pressure, tau)."""
+    return {k: np.array([s[k] for s in snapshots]) for k in snapshots[0]}
+
+
+def plot_run(run_dir: RunDirectory, kind: str, summary: Dict, timeseries: np.ndarray, fields: Dict,
+             snapshots=None) -> None:
+    if kind == "plate_load":
+        from engine.plots import plot_plate_run
+
+        plot_plate_run(run_dir.path, summary, timeseries, fields if isinstance(fields, dict) else fields[0],
+                       run_dir.save_figure)
+    elif kind == "static_load":
+        from engine.plots import plot_static_run
+
+        plot_static_run(run_dir.path, summary, timeseries, fields, run_dir.save_figure)
+    elif kind == "wheel":
+        from engine.plots import plot_wheel_run
+        from engine.simulation import WHEEL_COLUMNS
+
+        if isinstance(snapshots, list):
+            snapshots = snapshot_arrays(snapshots) if snapshots else None
+        plot_wheel_run(run_dir.path, summary, WHEEL_COLUMNS, timeseries, fields, snapshots, run_dir.save_figure)
+
+
 def replot(run_dir: Path) -> List[str]:
     """Redraw the figures of a finished run from its files."""
     run = load_run(run_dir)
     rd = RunDirectory(run_dir)
-    kind = run["config"].get("kind")
-    if kind == "plate_load":
-        from engine.plots import plot_plate_run
-
-        plot_plate_run(rd.path, run["summary"], run["timeseries"], run["fields"], rd.save_figure)
+    snaps = None
+    if (Path(run_dir) / "contact_snapshots.npz").is_file():
+        with np.load(Path(run_dir) / "contact_snapshots.npz") as f:
+            snaps = {k: f[k] for k in f.files}
+    plot_run(rd, run["config"].get("kind"), run["summary"], run["timeseries"], run["fields"], snaps)
     return rd.written

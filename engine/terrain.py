@@ -165,6 +165,7 @@ class Terrain:
             f.fill(0.0)
         self.load_count[None] = 0
         self.stress_cap[None] = 0.0
+        self.totals[None] = [0.0, 0.0, 0.0, 0.0]
         kc.kernel_reset_depths(self.mass, self.rho, self.depth, self.surface, self.base_z)
 
     def set_loads(self, xy: np.ndarray, force: np.ndarray) -> None:
@@ -205,6 +206,27 @@ class Terrain:
         """One terrain update: stress of the current loads, then compaction over dt."""
         self.compute_stress()
         self.compact(dt)
+
+    def state_arrays(self) -> Dict[str, np.ndarray]:
+        """The history a later run needs besides ``fields()`` (see :meth:`load_state`)."""
+        return {"rho_plastic": self.rho_p.to_numpy().astype(np.float64),
+                "sigma_prev": self.sigma_prev.to_numpy().astype(np.float64)}
+
+    def load_state(self, arrays: Dict[str, np.ndarray]) -> None:
+        """Continue from the soil of an earlier run: density, plastic density, stress history,
+        energy (a run's ``fields.npz``); heights and surface follow from mass / density."""
+        real = self.info.real_np
+        pairs = [(self.rho, "density"), (self.rho_p, "rho_plastic"), (self.sigma_prev, "sigma_prev"),
+                 (self.sigma_peak, "sigma_z_max"), (self.energy, "energy"), (self.energy_plastic, "energy_plastic")]
+        for fld, key in pairs:
+            if key in arrays:
+                fld.from_numpy(np.asarray(arrays[key], dtype=real))
+        if "rho_plastic" not in arrays:
+            self.rho_p.copy_from(self.rho)
+        energy = np.asarray(arrays.get("energy", 0.0)).sum()
+        plastic = np.asarray(arrays.get("energy_plastic", 0.0)).sum()
+        self.totals[None] = [0.0, float(energy), float(plastic), 0.0]
+        kc.kernel_reset_depths(self.mass, self.rho, self.depth, self.surface, self.base_z)
 
     # ------------------------------------------------------------------ host views
     def column_centres(self) -> Tuple[np.ndarray, np.ndarray]:

@@ -85,15 +85,16 @@ def stable_time_step(spec: TireSpec, ground: Optional[GroundContact] = None) -> 
 
     Two limits, the smaller wins: the elastic one, 0.9 x 2 / omega_max with a
     Gershgorin bound on K / m (the ground's explicit penalty damping shortens it by
-    sqrt(1 + zeta^2) - zeta); and the damping one, 0.9 m / c_node, above which the
-    explicit part of the element damping (neighbours' velocities) overshoots.  Each
-    node's own damping is implicit (kernels.tire_dynamics.func_self_damping), which
-    is what lifts the second limit well above the fully explicit m / (2 c_node).
+    sqrt(1 + zeta^2) - zeta); and that of the ring damper, 0.9 m / (2 c4), whose
+    neighbour coupling is explicit.  The rim and sidewall-belt dampers are integrated by
+    backward Euler (kernels.tire_dynamics.func_implicit_local_damping) and set no limit.
     """
     g = ground or GroundContact()
     if spec.model == "rigid":
+        # the wheel bounces on every node in contact: take an eighth of the circumference
         rim_mass = spec.rim_mass_kg + spec.tire_mass_kg
-        return 0.9 * 2.0 / math.sqrt(g.stiffness_n_m * 4 / rim_mass)
+        in_contact = max(4, spec.nodes_across * spec.masses_per_plane // 8)
+        return 0.9 * 2.0 / math.sqrt(g.stiffness_n_m * in_contact / rim_mass)
     k1, k2, k3, k4, k5, k6, k7, k8 = element_values(spec)[0]
     m = spec.tire_mass_kg / (3 * spec.masses_per_plane)
     side = max(k1 + 4 * k3 + 2 * k6, k2 + 4 * k4 + 2 * k8, k7 + 2 * k5)
@@ -101,12 +102,10 @@ def stable_time_step(spec: TireSpec, ground: Optional[GroundContact] = None) -> 
     w = math.sqrt((max(side, belt) + g.stiffness_n_m) / m)
     zeta = g.damping_n_s_m / (2.0 * m * w)
     elastic = 0.9 * 2.0 / w * (math.sqrt(1 + zeta ** 2) - zeta)
-    # The neighbours' damping is explicit (a Jacobi split): beyond dt ~ m / c the split
-    # flips the sign of the relative velocity each step and pumps energy into the
-    # stiff modes; stay below it (same per-node coefficients as func_self_damping).
-    c1, c2, c3, c4, c5, c6, c7 = element_values(spec)[1]
-    c_node = max(c2 + 2 * c4 + c6, c7 + c3, c1 + c5, 2 * c4 + 2 * c6, 2 * c3, 2 * c5)
-    damping = 0.9 * m / c_node if c_node > 0 else math.inf
+    # Only the ring damper c4 is partly explicit (neighbours' rates, a Jacobi split): beyond
+    # dt ~ m / (2 c4) the split overshoots; the other dampers are backward Euler.
+    c4 = element_values(spec)[1][3]
+    damping = 0.9 * m / (2 * c4) if c4 > 0 else math.inf
     return min(elastic, damping)
 
 
@@ -150,19 +149,26 @@ class Tire:
         self.rim_force, self.rim_torque = ti.Vector.field(3, float, ()), ti.Vector.field(3, float, ())
         self.dof_held = ti.Vector.field(6, ti.i32, ())
         self.dof_target = ti.Vector.field(6, float, ())
+        self.drive_frame = ti.Matrix.field(3, 3, float, ())
         self.contact_total = ti.Vector.field(6, float, ())
         self.energy_out = ti.Vector.field(3, float, ())
         self.rim_mass = float(spec.rim_mass_kg + (spec.tire_mass_kg if self.rigid else 0.0))
+        self.total_mass_kg = float(spec.rim_mass_kg + spec.tire_mass_kg)
         r_in = spec.unloaded_radius_m - spec.tread_height_m
         ixx = self.rim_mass * (3 * r_in ** 2 + spec.width_m ** 2) / 12.0
         self.inertia[None] = np.diag([ixx, 0.5 * self.rim_mass * r_in ** 2, ixx]).astype(real)
         self.ground = ground
         self.set_params(global_damping=global_damping)
         self.gravity[None] = [0.0, 0.0, -G]
+        # a placeholder contact: rigid-ground and free-flight runs compile without soil
+        from engine.contact import SoilContact
+
+        self._no_soil = SoilContact(spec, n_alloc)
+        self.soil_contact = self._no_soil
         self.place(height=spec.unloaded_radius_m + 0.01)
 
     # ------------------------------------------------------------------ set-up
-    def set_params(self, global_damping: float = 0.0, ground_z: float = 0.0) -> None:
+    def set_params(self, global_damping: float = 0.0, ground_z: float = 0.0, servo_speed: float = 0.05) -> None:
         p = np.zeros(kt.PRM_SIZE)
         if not self.rigid:
             k, c = element_values(self.spec)
@@ -175,33 +181,41 @@ class Tire:
         p[kt.PRM_FRICTION_REG] = g.friction_regularisation_m_s
         p[kt.PRM_GLOBAL_DAMP] = global_damping
         p[kt.PRM_GROUND_Z] = ground_z
+        p[kt.PRM_SERVO_SPEED] = servo_speed
         self.prm[None] = p.astype(self.info.real_np)
 
-    def place(self, height: float, x: float = 0.0, velocity=(0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0)) -> None:
-        """Put the undeformed tire with its axle at (x, 0, height), moving rigidly.
+    def place(self, height: float, x: float = 0.0, velocity=(0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0),
+              orientation=None, y: float = 0.0) -> None:
+        """Put the undeformed tire with its axle at (x, y, height), moving rigidly.
 
-        A rigid wheel's nodes are kept on the rim at the end of every sub-step; set its
-        rim state through this method so the nodes start consistent with it.
+        ``orientation`` (3x3, rim frame to world; default identity) also becomes the
+        drive frame of :meth:`hold`.  A rigid wheel's nodes are kept on the rim at the
+        end of every sub-step; set its rim state through this method so the nodes start
+        consistent with it.
         """
-        X = np.array([x, 0.0, height])
+        X = np.array([x, y, height])
+        Rm = np.eye(3) if orientation is None else np.asarray(orientation, float)
         V, W = np.array(velocity, float), np.array(omega, float)
         n_alloc = self.pos.shape[0]
         pos = np.zeros((n_alloc, 3))
         vel = np.zeros((n_alloc, 3))
-        pos[: self.n_nodes] = X + self.u_np
-        vel[: self.n_nodes] = V + np.cross(W, self.u_np)
+        rel = self.u_np @ Rm.T
+        pos[: self.n_nodes] = X + rel
+        vel[: self.n_nodes] = V + np.cross(W, rel)
         real = self.info.real_np
         self.pos.from_numpy(pos.astype(real))
         self.vel.from_numpy(vel.astype(real))
         self.X[None], self.V[None], self.W[None] = X.astype(real), V.astype(real), W.astype(real)
-        self.R[None] = np.eye(3).astype(real)
+        self.R[None] = Rm.astype(real)
+        self.drive_frame[None] = Rm.astype(real)
         self.rim_force[None] = [0.0, 0.0, 0.0]
         self.rim_torque[None] = [0.0, 0.0, 0.0]
         self.dof_held[None] = [0, 0, 0, 0, 0, 0]
         self.dof_target[None] = [0.0] * 6
 
     def hold(self, held, target=None) -> None:
-        """Drivers: held[c] = 1 holds DOF c (x, y, z, rot x, rot y, rot z) at target[c] (m/s, rad/s)."""
+        """Drivers: held[c] = 1 holds DOF c at target[c] (m/s, rad/s): world x, y, z velocity,
+        then the angular velocity about the drive frame's x (heading), y (spin), z axes."""
         self.dof_held[None] = [int(h) for h in held]
         self.dof_target[None] = list(target) if target is not None else [0.0] * 6
 
@@ -209,18 +223,30 @@ class Tire:
         return stable_time_step(self.spec, self.ground)
 
     # ------------------------------------------------------------------ stepping
+    def attach_soil(self, contact) -> None:
+        """Make :meth:`step` use soil contact (an engine.contact.SoilContact) as the ground."""
+        self.soil_contact = contact
+
+    def ground_mode(self, ground: bool) -> int:
+        if not ground:
+            return kt.GROUND_NONE
+        return kt.GROUND_SOIL if self.soil_contact is not self._no_soil else kt.GROUND_RIGID
+
     def step(self, n_sub: int, dt: float, ground: bool = True) -> None:
+        """Advance ``n_sub`` sub-steps of ``dt`` in one launch; ``ground`` False: free flight."""
         backend.require_generation(self.generation, "Tire")
-        kt.kernel_tire_substeps(int(n_sub), float(dt), self.nm_kernel, self.rigid, ground, self.prm,
+        kt.kernel_tire_substeps(int(n_sub), float(dt), self.nm_kernel, self.rigid, self.ground_mode(ground),
+                                self.soil_contact, self.soil_contact.law, self.prm,
                                 self.node_mass, self.u, self.ec, self.er, self.rim_mass, self.inertia,
                                 self.gravity, self.rim_force, self.rim_torque, self.dof_held, self.dof_target,
-                                self.X, self.V, self.W, self.R, self.pos, self.vel, self.d, self.dd,
-                                self.f_elem, self.f_contact, self.contact_total)
+                                self.drive_frame, self.X, self.V, self.W, self.R, self.pos, self.vel, self.d,
+                                self.dd, self.f_elem, self.f_contact, self.contact_total)
 
     def energy(self, dt: float = 0.0, ground: bool = True) -> Dict[str, float]:
         """Kinetic, elastic and ground-penalty energy (J); pass the run's ``dt`` to measure
         at the positions' time (see kernels.tire_dynamics.kernel_tire_energy)."""
-        kt.kernel_tire_energy(0.5 * float(dt), self.nm_kernel, self.rigid, ground, self.prm, self.node_mass,
+        mode = kt.GROUND_RIGID if ground and self.ground_mode(True) == kt.GROUND_RIGID else kt.GROUND_NONE
+        kt.kernel_tire_energy(0.5 * float(dt), self.nm_kernel, self.rigid, mode, self.prm, self.node_mass,
                               self.u, self.ec, self.er, self.rim_mass, self.inertia, self.X, self.V, self.W,
                               self.R, self.pos, self.vel, self.d, self.dd, self.f_elem, self.energy_out)
         e = self.energy_out.to_numpy().astype(np.float64)
@@ -240,7 +266,7 @@ class Tire:
 
 
 def static_load(tire: Tire, load_n: float, max_time_s: float = 3.0, tol_m: float = 1e-7,
-                mass_scale: float = 100.0) -> Dict:
+                mass_scale: float = 100.0, dt: Optional[float] = None) -> Dict:
     """Press the rim vertically onto rigid ground (z = 0) until at rest (dynamic relaxation).
 
     The rim may move only vertically and carries the whole load (gravity off: the
@@ -249,7 +275,8 @@ def static_load(tire: Tire, load_n: float, max_time_s: float = 3.0, tol_m: float
     masses, so they are scaled by ``mass_scale`` during the solve (dt grows with its
     square root) and restored afterwards.  Returns load, deflection (rim-centre drop
     from first contact: R_u - z_rim, lugs included), contact length along x (span of
-    the loaded nodes plus one node spacing), and the node state.
+    the loaded nodes plus one node spacing), and the node state.  ``dt`` is the step
+    at the true masses (default half the stable limit).
     """
     spec = tire.spec
     r_contact = spec.unloaded_radius_m + (spec.lug_height_m if spec.lug_count else 0.0)
@@ -259,7 +286,7 @@ def static_load(tire: Tire, load_n: float, max_time_s: float = 3.0, tol_m: float
     tire.rim_mass, tire.inertia[None] = rim0 * mass_scale, (inertia0 * mass_scale).astype(real)
     tire.gravity[None] = [0.0, 0.0, 0.0]
     try:
-        dt = 0.5 * tire.stable_dt() * math.sqrt(mass_scale)
+        dt = (dt or 0.5 * tire.stable_dt()) * math.sqrt(mass_scale)
         w_vertical = math.sqrt(RELAXATION_STIFFNESS_N_M / tire.rim_mass)
         tire.set_params(global_damping=1.5 * w_vertical)
         tire.place(height=r_contact + 1e-4)
@@ -287,3 +314,52 @@ def static_load(tire: Tire, load_n: float, max_time_s: float = 3.0, tol_m: float
     return {"load_n": float(load_n), "ground_reaction_n": float(st["contact_total"][2]),
             "deflection_m": float(r_contact - st["X"][2]), "contact_length_m": length,
             "nodes_in_contact": int(contact.sum()), "state": st}
+
+
+STATIC_COLUMNS = ["load_n", "deflection_m", "contact_length_m", "ground_reaction_n", "nodes_in_contact"]
+
+
+def check_static_dt(sc, source: str = "<scenario>") -> float:
+    """The tire's stability limit on the scenario's ground; a larger ``dt_s`` is a ConfigError."""
+    from engine.config import ConfigError
+
+    limit = stable_time_step(sc.tire, sc.ground)
+    if sc.dt_s is not None and sc.dt_s > limit:
+        raise ConfigError(f"{source}: dt_s: {sc.dt_s:.4g} s is above the stability limit of tire {sc.tire.name} "
+                          f"with {sc.tire.masses_per_plane} masses per plane (expected <= {limit:.4g} s)")
+    return limit
+
+
+def run_static_load(sc, source: str = "<scenario>") -> Dict:
+    """The ``static_load`` scenario: one static solve per load on rigid ground."""
+    import time
+
+    limit = check_static_dt(sc, source)
+    tire = Tire(sc.tire, ground=sc.ground)
+    wall0 = time.perf_counter()
+    rows, fields, loads = [], {"undeformed": None}, []
+    tire.place(height=sc.tire.unloaded_radius_m)
+    fields["undeformed"] = tire.state()["pos"] - tire.state()["X"]
+    for k, f in enumerate(sc.loads_n):
+        r = static_load(tire, f, dt=sc.dt_s)
+        st = r.pop("state")
+        rows.append([r[c] for c in STATIC_COLUMNS])
+        loads.append(r)
+        fields[f"deformed_{k}"] = st["pos"] - np.array([st["X"][0], st["X"][1], 0.0])
+        fields[f"contact_force_{k}"] = st["f_contact"]
+    fields["undeformed"] = fields["undeformed"] + np.array([0.0, 0.0, sc.tire.unloaded_radius_m])
+    n = tire.n_nodes
+    fields["node_plane"] = np.arange(n) // (n // 3 if not tire.rigid else sc.tire.masses_per_plane)
+    defl = np.array([r["deflection_m"] for r in loads])
+    loads_arr = np.array(sc.loads_n, float)
+    fit = np.polyfit(defl, loads_arr, 1) if len(loads_arr) > 1 else [loads_arr[0] / defl[0], 0.0]
+    summary = {"scenario": "static_load", "tire": sc.tire.name, "masses_per_plane": sc.tire.masses_per_plane,
+               "load_n": loads[-1]["load_n"], "deflection_m": loads[-1]["deflection_m"],
+               "contact_length_m": loads[-1]["contact_length_m"], "loads": loads,
+               "vertical_stiffness_n_m": float(fit[0]), "line_offset_n": float(fit[1]),
+               "stable_dt_s": limit}
+    if sc.measured_deflection_m:
+        summary["measured_deflection_m"] = list(sc.measured_deflection_m)
+        summary["relative_error"] = (defl / np.array(sc.measured_deflection_m) - 1.0).tolist()
+    return {"timeseries": np.array(rows, float), "fields": fields, "summary": summary,
+            "wall_time_s": time.perf_counter() - wall0, "sim_time_s": 0.0, "n_steps": len(rows)}

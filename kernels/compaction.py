@@ -75,16 +75,27 @@ def kernel_compact(
 ):
     """Advance every cell by dt under ``sigma_in`` and rebuild heights, depths, surface.
 
-    ``totals_out[None]`` receives (energy of this update, energy total, plastic total,
-    power total) summed over the grid.
+    ``totals_out[None]`` holds (energy of this update, energy total, plastic total,
+    power total) over the grid; the totals are running sums of the updates' increments
+    (so that untouched columns can be skipped; reset them with the fields).
     """
     nz = rho_io.shape[2]
-    totals_out[None] = ti.Vector([0.0, 0.0, 0.0, 0.0])
+    before = totals_out[None]
+    totals_out[None] = ti.Vector([0.0, before[1], before[2], 0.0])
     for i, j in surface_out:
+        # a column with no stress now and none at the last update has nothing to do: its
+        # density sits on the (relaxed) elastic line at zero stress, rho = rho_p
+        active = False
+        for k in range(nz):
+            if sigma_in[i, j, k] > 0.0 or sigma_prev_io[i, j, k] > 0.0:
+                active = True
+        if not active:
+            for k in range(nz):
+                power_out[i, j, k] = 0.0
+            continue
         col_height = 0.0
         step_e = 0.0
-        sum_e = 0.0
-        sum_p = 0.0
+        step_p = 0.0
         for k in range(nz):
             s_new = ti.max(sigma_in[i, j, k], 0.0)
             s_old = sigma_prev_io[i, j, k]
@@ -106,17 +117,17 @@ def kernel_compact(
             rho_p_io[i, j, k] = rp_new
             sigma_prev_io[i, j, k] = s_new
             sigma_peak_io[i, j, k] = ti.max(sigma_peak_io[i, j, k], s_new)
+            de_p = s_avg * cell_area * dh_p
             energy_io[i, j, k] += de
-            energy_plastic_io[i, j, k] += s_avg * cell_area * dh_p
+            energy_plastic_io[i, j, k] += de_p
             power_out[i, j, k] = de / dt
             step_e += de
-            sum_e += energy_io[i, j, k]
-            sum_p += energy_plastic_io[i, j, k]
+            step_p += de_p
             h = m / rho_new
             depth_out[i, j, k] = col_height + 0.5 * h            # from the top, fixed below
             col_height += h
         surface_out[i, j] = base_z + col_height
-        totals_out[None] += ti.Vector([step_e, sum_e, sum_p, step_e / dt])
+        totals_out[None] += ti.Vector([step_e, step_e, step_p, step_e / dt])
 
 
 @ti.kernel

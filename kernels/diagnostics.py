@@ -5,6 +5,8 @@ host in chunks by ``engine.outputs.Recorder``, never per step.
 """
 import taichi as ti
 
+from kernels import contact as ct
+
 
 @ti.kernel
 def kernel_scale_loads(unit_force_in: ti.template(), scale: float, count: ti.i32, force_out: ti.template()):
@@ -33,3 +35,95 @@ def kernel_record_plate(
     for i, j in surface_in:
         if mask_in[i, j] > 0.0:
             buffer_out[row, 3] += -surface_in[i, j] * mask_in[i, j] / mask_sum
+
+
+WHEEL_COLUMNS = [
+    "t_s", "pass", "x_m", "forward_speed_m_s", "omega_rad_s", "slip_ratio", "slip_angle_deg",
+    "fx_n", "fy_n", "fz_n", "mx_nm", "my_nm", "mz_nm",
+    "sinkage_left_m", "sinkage_right_m", "sinkage_belt_m", "rut_depth_m",
+    "soil_energy_j", "soil_power_w", "surface_work_j", "contact_nodes", "max_pressure_pa",
+]
+
+
+@ti.func
+def func_bekker_rut(lowest, prm_k, prm_n, prm_k0, prm_au, plastic, law: ti.template()):
+    """Rut depth a Bekker column keeps after Wong's elastic rebound (0 for the penalty law)."""
+    rut = 0.0
+    if ti.static(law != 0):
+        z_u = ti.max(0.0, -lowest)
+        k_u = prm_k0 + prm_au * z_u
+        rebound = 0.0
+        if k_u > 0.0 and plastic == 0.0:
+            rebound = prm_k * ti.pow(z_u, prm_n) / k_u
+        rut = z_u - ti.min(z_u, rebound)
+    return rut
+
+
+@ti.kernel
+def kernel_record_wheel(
+    # Record:
+    row: ti.i32, t: float, pass_index: ti.i32, r_e: float, rut_offset: float, half_width: float,
+    heading: ti.types.matrix(3, 3, float),
+    # Tire in:
+    nm: ti.i32, n_nodes: ti.i32, rigid: ti.template(), X: ti.template(), V: ti.template(), W: ti.template(),
+    drive_frame: ti.template(), pos: ti.template(), f_contact: ti.template(),
+    # Soil in:
+    soil: ti.template(), law: ti.template(), totals_in: ti.template(), surface_work: ti.template(),
+    # Out:
+    buffer_out: ti.template(),
+):
+    """One row of WHEEL_COLUMNS: forces on the wheel in the heading frame, moments about the
+    axle (my = driving torque = minus the soil's moment about the spin axis), sinkage below
+    the undisturbed surface per plane, rut depth behind the wheel, soil energy and power."""
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        Xs, Vs, Ws = X[None], V[None], W[None]
+        spin = ti.Vector([drive_frame[None][0, 1], drive_frame[None][1, 1], drive_frame[None][2, 1]])
+        F = ti.Vector([0.0, 0.0, 0.0])
+        M = ti.Vector([0.0, 0.0, 0.0])
+        sink = ti.Vector([0.0, 0.0, 0.0])
+        n_contact = 0
+        p_max = 0.0
+        for n in range(n_nodes):
+            f = f_contact[n]
+            F += f
+            M += (pos[n] - Xs).cross(f)
+            plane = n // nm
+            if ti.static(rigid):
+                plane = 2
+            sink[plane] = ti.max(sink[plane], -pos[n][2])
+            if soil.pressure[n] > 0.0:
+                n_contact += 1
+                p_max = ti.max(p_max, soil.pressure[n])
+        if ti.static(rigid):
+            sink[0] = sink[2]
+            sink[1] = sink[2]
+        Fh = heading.transpose() @ F
+        Mh = heading.transpose() @ M
+        hx = ti.Vector([heading[0, 0], heading[1, 0], heading[2, 0]])
+        hy = ti.Vector([heading[0, 1], heading[1, 1], heading[2, 1]])
+        vx = Vs.dot(hx)
+        vy = Vs.dot(hy)
+        omega = Ws.dot(spin)
+        denom = ti.max(ti.max(ti.abs(omega * r_e), ti.abs(vx)), 1e-12)
+        slip = ti.max(-1.0, ti.min(1.0, (omega * r_e - vx) / denom))
+        # rut: mean over the wheel's width of the column rut a fixed distance behind the axle
+        prm = soil.prm[None]
+        nx, ny = soil.lowest.shape[0], soil.lowest.shape[1]
+        rut_sum = 0.0
+        rut_n = 0
+        i = ti.cast(ti.floor((Xs[0] - rut_offset - prm[ct.C_ORIGIN_X]) / prm[ct.C_DX]), ti.i32)
+        for j in range(ny):
+            yc = prm[ct.C_ORIGIN_Y] + (j + 0.5) * prm[ct.C_DX]
+            if 0 <= i < nx and ti.abs(yc - Xs[1]) <= half_width:
+                rut_sum += -soil.surface[i, j] + func_bekker_rut(soil.lowest[i, j], prm[ct.C_K], prm[ct.C_N],
+                                                                 prm[ct.C_K0], prm[ct.C_AU], prm[ct.C_PLASTIC], law)
+                rut_n += 1
+        tot = totals_in[None]
+        vals = ti.Vector([t, ti.cast(pass_index, float), Xs[0], vx, omega, slip,
+                          ti.atan2(vy, ti.max(ti.abs(vx), 1e-12)) * 180.0 / 3.141592653589793,
+                          Fh[0], Fh[1], Fh[2], Mh[0], -M.dot(spin), Mh[2], sink[0], sink[1], sink[2],
+                          rut_sum / ti.max(1, rut_n), tot[1], tot[3], surface_work[None],
+                          ti.cast(n_contact, float), p_max])
+        for c in ti.static(range(len(WHEEL_COLUMNS))):
+            buffer_out[row, c] = vals[c]

@@ -18,18 +18,22 @@ relative positions (velocities), so the rim receives exactly the reaction: force
 ``-sum f`` and torque ``-sum (p - X) x f``; momentum is conserved and an undamped tire
 keeps its energy (up to the integrator's bounded oscillation).
 
-Ground: a rigid plane z = ground_z with penalty stiffness/damping per node and
-regularised Coulomb friction.  Integration: symplectic Euler for nodes and rim, each
-node's own element damping implicit (func_self_damping); rim
+Ground (static choice): none, a rigid plane z = ground_z with penalty stiffness/damping
+per node and regularised Coulomb friction, or the soil (kernels.contact.func_soil_force,
+evaluated every sub-step).  Integration: symplectic Euler for nodes and rim; the
+rim-sidewall and sidewall-belt dampers by backward Euler (func_implicit_local_damping),
+the ring damper's own part implicitly (func_ring_self_damping); rim
 orientation by the exact rotation of w dt (Rodrigues) and re-orthonormalisation.
-Rim DOFs (world x, y, z, rot x, rot y, rot z) may each be free or held at a prescribed
-velocity (drivers).  ``rigid`` (static) makes the nodes follow the rim: a rigid wheel,
+Rim DOFs (world x, y, z; rotations about the drive frame's heading, spin and vertical
+axes) may each be free or held at a prescribed velocity (drivers, engine.drivers).  ``rigid`` (static) makes the nodes follow the rim: a rigid wheel,
 whose contact forces act on the rim directly.
 
 Parameter vector ``prm`` (0-d, see PRM_* indices) holds every run-time number so that
 changing one never recompiles.
 """
 import taichi as ti
+
+from kernels import contact as ct
 
 # stiffness k1..k8 -> prm[0..7]; damping c1..c7 -> prm[8..14]
 PRM_K = 0
@@ -40,7 +44,19 @@ PRM_MU = 17
 PRM_FRICTION_REG = 18     # velocity (m/s) below which friction is viscous
 PRM_GLOBAL_DAMP = 19      # 1/s, dynamic-relaxation damping on every mass
 PRM_GROUND_Z = 20
+PRM_SERVO_SPEED = 21      # m/s, largest axle speed of the height servo
 PRM_SIZE = 24
+
+# rim DOF drivers (dof_held): free, held at a target speed, axle height servo (z only)
+HOLD_FREE = 0
+HOLD_SPEED = 1
+HOLD_HEIGHT = 2
+HEIGHT_SERVO_TIME_S = 0.02
+
+# ground (static): none, the rigid plane z = ground_z, or the soil (kernels.contact)
+GROUND_NONE = 0
+GROUND_RIGID = 1
+GROUND_SOIL = 2
 
 
 @ti.func
@@ -84,16 +100,21 @@ def func_deformations(nm: ti.i32, X, V, W, R, pos, vel, u, ec, er, d_out, dd_out
 
 
 @ti.func
-def func_element_forces(nm: ti.i32, R, prm, ec, er, d, dd, f_out):
-    """Accumulate element forces on every node into f_out (world frame)."""
+def func_element_forces(nm: ti.i32, R, prm, ec, er, d, dd, f_out, with_local_dampers: ti.template()):
+    """Accumulate element forces on every node into f_out (world frame).
+
+    ``with_local_dampers`` False leaves out the rim-sidewall and sidewall-belt dampers,
+    which the stepper integrates implicitly (func_implicit_local_damping); the ring's
+    circumferential damper c4 is always included.
+    """
     for n in range(3 * nm):
         f_out[n] = ti.Vector([0.0, 0.0, 0.0])
     # rim - sidewall springs (planes 0 and 1): radial k1 c1, circumferential k2 c2, lateral k7 c7
     for n in range(2 * nm):
         Ec, Ey, Er = func_axes(R, ec[n], er[n])
-        f_out[n] += -(prm[PRM_K + 0] * d[n][2] + prm[PRM_C + 0] * dd[n][2]) * Er
-        f_out[n] += -(prm[PRM_K + 1] * d[n][0] + prm[PRM_C + 1] * dd[n][0]) * Ec
-        f_out[n] += -(prm[PRM_K + 6] * d[n][1] + prm[PRM_C + 6] * dd[n][1]) * Ey
+        f_out[n] += -(prm[PRM_K + 0] * d[n][2]) * Er - (prm[PRM_K + 1] * d[n][0]) * Ec - (prm[PRM_K + 6] * d[n][1]) * Ey
+        if ti.static(with_local_dampers):
+            f_out[n] += -prm[PRM_C + 0] * dd[n][2] * Er - prm[PRM_C + 1] * dd[n][0] * Ec - prm[PRM_C + 6] * dd[n][1] * Ey
     # in-plane neighbours: radial difference k3, circumferential difference k4 c4
     for n in range(3 * nm):
         plane = n // nm
@@ -108,30 +129,74 @@ def func_element_forces(nm: ti.i32, R, prm, ec, er, d, dd, f_out):
     for n in range(2 * nm):
         b = 2 * nm + n % nm
         Ec, Ey, Er = func_axes(R, ec[n], er[n])
-        sy = prm[PRM_K + 4] * (d[b][1] - d[n][1]) + prm[PRM_C + 2] * (dd[b][1] - dd[n][1])
-        sr = prm[PRM_K + 5] * (d[b][2] - d[n][2]) + prm[PRM_C + 4] * (dd[b][2] - dd[n][2])
-        sc = prm[PRM_K + 7] * (d[b][0] - d[n][0]) + prm[PRM_C + 5] * (dd[b][0] - dd[n][0])
+        sy = prm[PRM_K + 4] * (d[b][1] - d[n][1])
+        sr = prm[PRM_K + 5] * (d[b][2] - d[n][2])
+        sc = prm[PRM_K + 7] * (d[b][0] - d[n][0])
+        if ti.static(with_local_dampers):
+            sy += prm[PRM_C + 2] * (dd[b][1] - dd[n][1])
+            sr += prm[PRM_C + 4] * (dd[b][2] - dd[n][2])
+            sc += prm[PRM_C + 5] * (dd[b][0] - dd[n][0])
         g = sy * Ey + sr * Er + sc * Ec
         f_out[n] += g
         f_out[b] += -g
 
 
 @ti.func
-def func_self_damping(plane, prm):
-    """Coefficients (c, y, r) with which a node's own velocity enters its element damping.
+def func_ring_self_damping(prm):
+    """Coefficients (c, y, r) with which a node's own velocity enters the ring damper c4.
 
-    They are exactly diagonal in the node's local frame.  Integrating that part
-    implicitly, dv = dt F / (m + dt D) per local component, removes the damping limit
-    on the time step (the thesis' c = 0.01 k gives c / m ~ 1e5 / s per node, which would
-    cap an explicit step near m / c ~ 3 us); the coupling to neighbours stays explicit,
-    which is a Jacobi split of a diagonally dominant damping matrix and stable for any dt.
+    The part is exactly diagonal in the node's local frame; integrating it implicitly,
+    dv = dt F / (m + dt D), and the neighbours' part explicitly is a Jacobi split of a
+    diagonally dominant damping matrix: stable for any dt, accurate below dt ~ m / c4.
     """
-    d = ti.Vector([prm[PRM_C + 1] + 2.0 * prm[PRM_C + 3] + prm[PRM_C + 5],    # c2 + 2 c4 + c6
-                   prm[PRM_C + 6] + prm[PRM_C + 2],                             # c7 + c3
-                   prm[PRM_C + 0] + prm[PRM_C + 4]])                            # c1 + c5
-    if plane == 2:
-        d = ti.Vector([2.0 * prm[PRM_C + 3] + 2.0 * prm[PRM_C + 5], 2.0 * prm[PRM_C + 2], 2.0 * prm[PRM_C + 4]])
-    return d
+    return ti.Vector([2.0 * prm[PRM_C + 3], 0.0, 0.0])
+
+
+@ti.func
+def func_implicit_local_damping(nm: ti.i32, dt, Xs, Vs, Ws, Rs, prm, node_mass, ec, er, pos, vel):
+    """Backward-Euler step of the rim-sidewall and sidewall-belt dampers; returns the rim's
+    reaction (force, torque).
+
+    At each angle the left and right sidewall nodes and the belt node share one local
+    frame, and these dampers couple them only to each other and to the rim: per local
+    component, a 3 x 3 system on the velocities relative to the rim point,
+        (m_s + dt (c_r + c_s)) u_s - dt c_s u_b = m_s u_s*        (s = left, right)
+        (m_b + 2 dt c_s) u_b - dt c_s (u_l + u_r) = m_b u_b*,
+    solved in closed form (c_r, c_s: c2 c6 circumferential, c7 c3 lateral, c1 c5 radial).
+    Backward Euler is dissipative for any dt, which removes the damping limit on the step
+    (the thesis' c = 0.01-0.05 k gives c dt / m >> 1 at the elastic limit).  The rim
+    moves explicitly, so it takes the reaction of the rim dampers at their new rates.
+    """
+    F = ti.Vector([0.0, 0.0, 0.0])
+    T = ti.Vector([0.0, 0.0, 0.0])
+    c_rim = ti.Vector([prm[PRM_C + 1], prm[PRM_C + 6], prm[PRM_C + 0]])
+    c_side = ti.Vector([prm[PRM_C + 5], prm[PRM_C + 2], prm[PRM_C + 4]])
+    for a in range(nm):
+        L, Rn, B = a, nm + a, 2 * nm + a
+        Ec, Ey, Er = func_axes(Rs, ec[a], er[a])
+        relL, relR, relB = pos[L] - Xs, pos[Rn] - Xs, pos[B] - Xs
+        uL = func_local(Rs, ec[a], er[a], vel[L] - Vs - Ws.cross(relL))
+        uR = func_local(Rs, ec[a], er[a], vel[Rn] - Vs - Ws.cross(relR))
+        uB = func_local(Rs, ec[a], er[a], vel[B] - Vs - Ws.cross(relB))
+        mL, mR, mB = node_mass[L], node_mass[Rn], node_mass[B]
+        aL = mL + dt * (c_rim + c_side)
+        aR = mR + dt * (c_rim + c_side)
+        e = dt * c_side
+        b = mB + 2.0 * dt * c_side
+        uB_new = (mB * uB + e * mL * uL / aL + e * mR * uR / aR) / (b - e * e / aL - e * e / aR)
+        uL_new = (mL * uL + e * uB_new) / aL
+        uR_new = (mR * uR + e * uB_new) / aR
+        dL, dR, dB = uL_new - uL, uR_new - uR, uB_new - uB
+        vel[L] += dL[0] * Ec + dL[1] * Ey + dL[2] * Er
+        vel[Rn] += dR[0] * Ec + dR[1] * Ey + dR[2] * Er
+        vel[B] += dB[0] * Ec + dB[1] * Ey + dB[2] * Er
+        fL = c_rim * uL_new           # the rim dampers pull the rim along the nodes' rates
+        fR = c_rim * uR_new
+        fLw = fL[0] * Ec + fL[1] * Ey + fL[2] * Er
+        fRw = fR[0] * Ec + fR[1] * Ey + fR[2] * Er
+        F += fLw + fRw
+        T += relL.cross(fLw) + relR.cross(fRw)
+    return F, T
 
 
 @ti.func
@@ -149,13 +214,14 @@ def func_ground_force(p, v, prm):
 
 @ti.kernel
 def kernel_tire_substeps(
-    n_sub: ti.i32, dt: float, nm: ti.i32, rigid: ti.template(), ground: ti.template(),
+    n_sub: ti.i32, dt: float, nm: ti.i32, rigid: ti.template(), ground: ti.template(), soil: ti.template(),
+    law: ti.template(),
     # Model:
     prm: ti.template(), node_mass: ti.template(), u: ti.template(), ec: ti.template(), er: ti.template(),
     rim_mass: float, rim_inertia_body: ti.template(), gravity: ti.template(),
     # Drivers: applied rim force/torque (world), DOF mode (1 = held at target velocity), targets
     rim_force_in: ti.template(), rim_torque_in: ti.template(), dof_held: ti.template(),
-    dof_target: ti.template(),
+    dof_target: ti.template(), drive_frame: ti.template(),
     # State in/out:
     X: ti.template(), V: ti.template(), W: ti.template(), R: ti.template(),
     pos: ti.template(), vel: ti.template(),
@@ -171,14 +237,17 @@ def kernel_tire_substeps(
         n_nodes = 3 * nm
         if ti.static(not rigid):       # a rigid wheel's nodes were placed at the end of the last step
             func_deformations(nm, Xs, Vs, Ws, Rs, pos, vel, u, ec, er, d, dd)
-            func_element_forces(nm, Rs, prm[None], ec, er, d, dd, f_elem)
+            func_element_forces(nm, Rs, prm[None], ec, er, d, dd, f_elem, False)
         F = rim_force_in[None] + rim_mass * g - prm[None][PRM_GLOBAL_DAMP] * rim_mass * Vs
         T = rim_torque_in[None]
         ctot = ti.Vector([0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
         for n in range(n_nodes):
             fc = ti.Vector([0.0, 0.0, 0.0])
-            if ti.static(ground):
+            if ti.static(ground == GROUND_RIGID):
                 fc = func_ground_force(pos[n], vel[n], prm[None])
+            if ti.static(ground == GROUND_SOIL):
+                Ec, Ey, Er = func_axes(Rs, ec[n], er[n])
+                fc = ct.func_soil_force(n, pos[n], vel[n], Ec, Ey, Er, dt, soil, law)
             f_contact[n] = fc
             rel = pos[n] - Xs
             mc = rel.cross(fc)
@@ -190,27 +259,42 @@ def kernel_tire_substeps(
                 fe = f_elem[n]
                 m = node_mass[n]
                 acc = (fe + fc) / m + g - prm[None][PRM_GLOBAL_DAMP] * vel[n]
-                # the node's own element damping implicitly (see func_self_damping)
+                # the ring damper's own part implicitly (see func_ring_self_damping)
                 Ec, Ey, Er = func_axes(Rs, ec[n], er[n])
                 a_loc = func_local(Rs, ec[n], er[n], acc)
-                D = func_self_damping(n // nm, prm[None])
+                D = func_ring_self_damping(prm[None])
                 dv = dt * a_loc * m / (m + dt * D)
                 vel[n] += dv[0] * Ec + dv[1] * Ey + dv[2] * Er
                 # the rim takes the reaction of the element force the node actually felt
                 fe_eff = fe - (D[0] * dv[0] * Ec + D[1] * dv[1] * Ey + D[2] * dv[2] * Er)
                 F -= fe_eff
                 T -= rel.cross(fe_eff)
+        if ti.static(not rigid):
+            Fd, Td = func_implicit_local_damping(nm, dt, Xs, Vs, Ws, Rs, prm[None], node_mass, ec, er, pos, vel)
+            F += Fd
+            T += Td
+            for n in range(n_nodes):
                 pos[n] += dt * vel[n]
         contact_total_out[None] = ctot
+        if ti.static(ground == GROUND_SOIL):
+            soil.acc_steps[None] += 1
         # rim: translation and rotation, held DOFs take their target velocity
         Vn = Vs + dt * F / rim_mass
         Iw = Rs @ rim_inertia_body[None] @ Rs.transpose()
         Wn = Ws + dt * (Iw.inverse() @ (T - Ws.cross(Iw @ Ws) - prm[None][PRM_GLOBAL_DAMP] * (Iw @ Ws)))
+        # translations held in world axes, rotations in the drive frame Q (wheel heading
+        # and camber: x heading, y spin axis), so the spin can be held or left free
+        Q = drive_frame[None]
+        Wq = Q.transpose() @ Wn
         for c in ti.static(range(3)):
-            if dof_held[None][c] != 0:
+            if dof_held[None][c] == HOLD_SPEED:
                 Vn[c] = dof_target[None][c]
-            if dof_held[None][3 + c] != 0:
-                Wn[c] = dof_target[None][3 + c]
+            if dof_held[None][3 + c] == HOLD_SPEED:
+                Wq[c] = dof_target[None][3 + c]
+        if dof_held[None][2] == HOLD_HEIGHT:      # axle height servo: target is a height
+            vmax = prm[None][PRM_SERVO_SPEED]
+            Vn[2] = ti.max(-vmax, ti.min(vmax, (dof_target[None][2] - Xs[2]) / HEIGHT_SERVO_TIME_S))
+        Wn = Q @ Wq
         V[None] = Vn
         W[None] = Wn
         X[None] = Xs + dt * Vn
@@ -250,10 +334,10 @@ def kernel_tire_energy(
             func_deformations(nm, Xs, Vs, Ws, Rs, pos, vel, u, ec, er, d, dd)
             for n in range(3 * nm):      # the kick uses the conservative (spring) forces only
                 dd[n] = ti.Vector([0.0, 0.0, 0.0])
-            func_element_forces(nm, Rs, p, ec, er, d, dd, f_elem)
+            func_element_forces(nm, Rs, p, ec, er, d, dd, f_elem, False)
         for n in range(3 * nm):
             fc = ti.Vector([0.0, 0.0, 0.0])
-            if ti.static(ground):
+            if ti.static(ground == GROUND_RIGID):
                 fc = func_ground_force(pos[n], ti.Vector([0.0, 0.0, 0.0]), p)
             rel = pos[n] - Xs
             if ti.static(rigid):
@@ -278,8 +362,9 @@ def kernel_tire_energy(
             for n in range(3 * nm):
                 m = (n // nm) * nm + (n % nm + 1) % nm
                 pe += 0.5 * (p[PRM_K + 2] * (d[m][2] - d[n][2]) ** 2 + p[PRM_K + 3] * (d[m][0] - d[n][0]) ** 2)
-        for n in range(3 * nm):
-            pen = p[PRM_GROUND_Z] - pos[n][2]
-            if pen > 0.0:
-                ge += 0.5 * p[PRM_GROUND_K] * pen * pen
+        if ti.static(ground == GROUND_RIGID):
+            for n in range(3 * nm):
+                pen = p[PRM_GROUND_Z] - pos[n][2]
+                if pen > 0.0:
+                    ge += 0.5 * p[PRM_GROUND_K] * pen * pen
         energy_out[None] = ti.Vector([ke, pe, ge])

@@ -100,7 +100,9 @@ def test_undamped_free_vibration_keeps_energy_and_damping_dissipates(ti64, repo)
 def test_rigid_wheel_nodes_stay_on_rim_while_rolling(ti64, repo):
     spec = TireSpec.model_validate(read_yaml(repo / "configs/tires/rigid_lugged.yaml"))
     tire = Tire(spec)
-    tire.place(height=spec.unloaded_radius_m + spec.lug_height_m - 0.005, velocity=(0.5, 0, 0))
+    # lug tips just touching: no penalty energy stored at the start (a 5 mm overlap of
+    # ~100 stiff node springs would throw the wheel off the ground)
+    tire.place(height=spec.unloaded_radius_m + spec.lug_height_m, velocity=(0.5, 0, 0))
     omega = 0.5 / spec.unloaded_radius_m
     tire.hold([1, 1, 0, 1, 1, 1], [0.5, 0, 0, 0, omega, 0])
     dt = 0.5 * tire.stable_dt()
@@ -113,6 +115,7 @@ def test_rigid_wheel_nodes_stay_on_rim_while_rolling(ti64, repo):
     assert np.allclose(np.linalg.norm(rel, axis=1), np.linalg.norm(tire.u_np, axis=1), rtol=1e-12, atol=1e-12)
     assert st["X"][0] > 0.5 * 20 * 200 * dt * 0.99
     assert max(contact) > 0          # it rolled on the ground (lugs make the contact intermittent)
+    assert st["X"][2] < spec.unloaded_radius_m + spec.lug_height_m     # and never left it upwards
 
 
 @pytest.mark.parametrize("change,needle", [({"masses_per_plane": 4}, "masses_per_plane"),

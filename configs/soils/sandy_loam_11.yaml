@@ -29,5 +29,6 @@ layers:
     saturation: 0.40
     compression: {rho_k_kg_m3: 1450, sigma_k_pa: 100.0e3, index_c_kg_m3: 50, recompression_index_kg_m3: 5,
                   elastic_offset_pa: 10.0e3, saturation_slope_kg_m3: 0, saturation_ref: 0.40, tau_s: 0.05}
-bekker: {n: 0.9, k_c: 52.53e3, k_phi: 1127.97e3, k0_pa_m: 0.0, au_pa_m2: 0.0}
+# Wong unloading k_u = k0 + A_u z_u: A_u of Wong's LETE sand (503 MN/m^4) as a calibration default
+bekker: {n: 0.9, k_c: 52.53e3, k_phi: 1127.97e3, k0_pa_m: 0.0, au_pa_m2: 5.03e8}
 shear: {cohesion_pa: 4830, friction_angle_deg: 20, janosi_kx_m: 0.015, janosi_ky_m: 0.015}

@@ -1,0 +1,297 @@
+"""The staggered tire-terrain loop (MODEL.md section 1) and the spindle API for co-simulation.
+
+Per terrain interval (``coupling.terrain_dt_s``): one launch integrates the tire over
+``n_sub`` sub-steps with soil contact in every sub-step (kernels.tire_dynamics with
+kernels.contact); one launch turns the reactions, averaged over the interval, into the
+terrain's load list; the terrain computes subsoil stress and compaction over the interval
+(a few launches); one launch measures the surface work of the loads; one launch writes a
+diagnostics row on the device.  Nothing is copied to the host inside the loop except the
+diagnostics buffer, in chunks.
+
+Passes: every pass places the wheel at ``start_x_m`` and runs all phases on the terrain
+(and Bekker memory) the earlier passes left.
+"""
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+from typing import Dict, List, Optional
+
+import numpy as np
+import taichi as ti
+
+from engine import backend
+from engine.config import ConfigError, GroundContact, TireSpec, WheelScenario
+from engine.contact import SoilContact, node_contact_geometry
+from engine.drivers import apply_drivers, drive_frame, heading_frame, rolling_radius, spin_speed
+from engine.outputs import Recorder
+from engine.progress import Progress
+from engine.terrain import Terrain
+from engine.tire import Tire, stable_time_step
+from kernels import contact as kc
+from kernels import diagnostics as kd
+
+WHEEL_COLUMNS = kd.WHEEL_COLUMNS
+RIGID_WHEEL_DT_S = 2e-4
+STAGES = ("tire_contact", "loads", "stress", "compaction", "diagnostics")
+
+
+def soil_contact_ground(spec: TireSpec, sc: WheelScenario) -> GroundContact:
+    """The stiffest per-node contact the soil can offer, for the tire's stability limit."""
+    area = float(node_contact_geometry(spec, 3 * spec.masses_per_plane)[0].max())
+    if sc.contact.normal_law == "penalty":
+        return GroundContact(stiffness_n_m=sc.contact.penalty_stiffness_pa_m * area,
+                             damping_n_s_m=sc.contact.penalty_damping_pa_s_m * area)
+    bk = sc.soil.bekker
+    b = sc.contact.bekker_width_m or spec.width_m
+    # slope of p = k z^n at 1 mm sinkage (steeper below that only for n < 1, over micrometres)
+    slope = (bk.k_c / b + bk.k_phi) * bk.n * 1e-3 ** (bk.n - 1.0) * area
+    return GroundContact(stiffness_n_m=max(slope, 1.0), damping_n_s_m=0.0)
+
+
+def tire_time_step(sc: WheelScenario, source: str = "<scenario>") -> Dict:
+    """The sub-step and its limit; a requested dt above the limit is a ConfigError."""
+    limit = stable_time_step(sc.tire, soil_contact_ground(sc.tire, sc))
+    default = 0.5 * limit
+    if sc.tire.model == "rigid":
+        # a rigid wheel's own limit is long; resolve the passage of one node spacing
+        # (arc / V) and the shear build-up in it instead: 2e-4 s is < 1/20 of it below 5 m/s
+        default = min(default, RIGID_WHEEL_DT_S)
+    dt = sc.tire_dt_s if sc.tire_dt_s is not None else default
+    if dt > limit:
+        raise ConfigError(f"{source}: tire_dt_s: {dt:.4g} s is above the stability limit of tire "
+                          f"{sc.tire.name} with {sc.tire.masses_per_plane} masses per plane "
+                          f"(expected <= {limit:.4g} s)")
+    n_sub = max(1, int(round(sc.coupling.terrain_dt_s / dt)))
+    return {"dt": dt, "limit": limit, "n_sub": n_sub, "terrain_dt": n_sub * dt}
+
+
+class WheelRun:
+    """Tire + terrain + contact of a ``kind: wheel`` scenario, stepped phase by phase."""
+
+    def __init__(self, sc: WheelScenario, source: str = "<scenario>", quiet: bool = True):
+        self.info = backend.ensure()
+        self.sc = sc
+        self.steps = tire_time_step(sc, source)
+        self.tire = Tire(sc.tire, ground=None)
+        self.terrain = Terrain(sc.terrain, sc.soil, sc.stress, max_loads=max(8192, self.tire.pos.shape[0]))
+        if sc.terrain_state:
+            self.terrain_state_file = Path(sc.terrain_state)
+        feedback = sc.coupling.terrain and sc.coupling.terrain_feedback
+        self.contact = SoilContact(sc.tire, self.tire.pos.shape[0], sc.soil, sc.contact, sc.terrain,
+                                   surface=self.terrain.surface if feedback else None)
+        self.tire.attach_soil(self.contact)
+        if sc.terrain_state:
+            self.load_state(Path(sc.terrain_state), source)
+        self.surface_before = ti.field(float, self.terrain.shape[:2])
+        self.surface_before.copy_from(self.terrain.surface)
+        self.surface_work = ti.field(float, ())
+        self.zero_totals = ti.Vector.field(4, float, ())
+        n_rows = self.rows_per_pass() * sc.passes
+        self.recorder = Recorder(WHEEL_COLUMNS, chunk=max(1, min(2048, n_rows)))
+        self.t = 0.0
+        self.stage_s = {k: 0.0 for k in STAGES}
+        self.snapshots: List[Dict] = []
+        self.quiet = quiet
+        r_contact = sc.tire.unloaded_radius_m + (sc.tire.lug_height_m if sc.tire.lug_count else 0.0)
+        self.r_contact = r_contact
+
+    # ------------------------------------------------------------------ set-up
+    def rows_per_pass(self) -> int:
+        return sum(max(1, int(round(ph.duration_s / self.steps["terrain_dt"]))) for ph in self.sc.phases)
+
+    def load_state(self, path: Path, source: str) -> None:
+        """Start from the soil an earlier run left (its fields.npz)."""
+        if not path.is_file():
+            raise ConfigError(f"{source}: terrain_state: file not found: {path} (expected a run's fields.npz)")
+        with np.load(path) as f:
+            if "density" not in f.files or f["density"].shape != tuple(self.terrain.shape):
+                raise ConfigError(f"{source}: terrain_state: {path} does not hold a density field of shape "
+                                  f"{tuple(self.terrain.shape)} (expected a fields.npz of the same grid)")
+            self.terrain.load_state({k: f[k] for k in f.files})
+            if "bekker_lowest" in f.files:
+                self.contact.lowest.from_numpy(f["bekker_lowest"].astype(self.info.real_np))
+
+    def place(self, drv) -> None:
+        """Put the wheel at the pass start, just above the surface, moving as the drivers say."""
+        q = drive_frame(drv)
+        v = (drv.forward_speed_m_s, 0.0, 0.0)
+        omega = spin_speed(drv, self.sc.tire) * q[:, 1]
+        height = self.r_contact + self.sc.start_clearance_m
+        if drv.vertical == "height" and drv.height_m is not None:
+            height = max(height, float(drv.height_m))
+        self.tire.place(height=height, x=self.sc.start_x_m, velocity=v, omega=omega, orientation=q)
+        self.contact.reset_nodes()
+
+    # ------------------------------------------------------------------ stepping
+    def _timed(self, stage: str, fn, *args) -> None:
+        t0 = time.perf_counter()
+        fn(*args)
+        backend.sync()
+        self.stage_s[stage] += time.perf_counter() - t0
+
+    def interval(self, pass_index: int, drv) -> None:
+        """One terrain interval: tire sub-steps with contact, loads, terrain, diagnostics."""
+        sc, st, tr = self.sc, self.steps, self.terrain
+        self._timed("tire_contact", self.tire.step, st["n_sub"], st["dt"])
+        self._timed("loads", kc.kernel_loads_to_terrain, self.tire.pos.shape[0], self.contact,
+                    sc.coupling.cap_at_contact_pressure, tr.load_xy, tr.load_force, tr.load_count, tr.stress_cap)
+        if sc.coupling.terrain:
+            self._timed("stress", tr.compute_stress)
+            self._timed("compaction", tr.compact, st["terrain_dt"])
+            self._timed("compaction", kc.kernel_surface_work, tr.load_xy, tr.load_force, tr.load_count,
+                        self.contact.prm, self.surface_before, tr.surface, self.surface_work)
+        self.t += st["terrain_dt"]
+        heading = ti.Matrix(heading_frame(drv).tolist())
+        self._timed("diagnostics", kd.kernel_record_wheel, self.recorder.row, self.t, pass_index,
+                    rolling_radius(drv, sc.tire), sc.tire.unloaded_radius_m + 0.1, 0.5 * sc.tire.width_m,
+                    heading, self.tire.nm_kernel, self.tire.pos.shape[0], self.tire.rigid, self.tire.X,
+                    self.tire.V, self.tire.W, self.tire.drive_frame, self.tire.pos, self.tire.f_contact,
+                    self.contact, self.contact.law, tr.totals if sc.coupling.terrain else self.zero_totals,
+                    self.surface_work, self.recorder.buffer)
+        self.recorder.advance()
+
+    def snapshot(self, pass_index: int) -> None:
+        n = self.tire.n_nodes
+        self.snapshots.append({"t_s": self.t, "pass": pass_index,
+                               "pos": self.tire.pos.to_numpy()[:n].astype(np.float64),
+                               "pressure": self.contact.pressure.to_numpy()[:n].astype(np.float64),
+                               "tau": self.contact.tau.to_numpy()[:n].astype(np.float64)})
+
+    def run(self) -> Dict:
+        sc = self.sc
+        total = sum(ph.duration_s for ph in sc.phases) * sc.passes
+        progress = Progress(total_sim_s=total, quiet=self.quiet, label="wheel")
+        snaps = sorted(sc.snapshot_times_s)
+        wall0 = time.perf_counter()
+        pass_ends = []
+        for p in range(sc.passes):
+            self.place(sc.phases[0].drivers)
+            t_pass = 0.0
+            for ph in sc.phases:
+                apply_drivers(self.tire, ph.drivers)
+                for _ in range(max(1, int(round(ph.duration_s / self.steps["terrain_dt"])))):
+                    self.interval(p, ph.drivers)
+                    t_pass += self.steps["terrain_dt"]
+                    while snaps and t_pass >= snaps[0]:
+                        snaps.pop(0)
+                        self.snapshot(p)
+                    progress.advance(self.steps["terrain_dt"])
+            snaps = sorted(sc.snapshot_times_s)
+            pass_ends.append(self.t)
+        backend.sync()
+        wall = time.perf_counter() - wall0
+        progress.close()
+        table = self.recorder.table()
+        return {"timeseries": table, "pass_ends": pass_ends, "sim_time_s": self.t, "wall_time_s": wall,
+                "stage_s": dict(self.stage_s)}
+
+    # ------------------------------------------------------------------ results
+    def fields(self) -> Dict[str, np.ndarray]:
+        out = self.terrain.fields() if self.sc.coupling.terrain else {
+            "grid_origin": np.array([*self.terrain.origin, self.terrain.base_z]),
+            "grid_spacing": np.array([self.terrain.dx, self.terrain.dx, self.terrain.h0])}
+        if self.sc.coupling.terrain:
+            out.update(self.terrain.state_arrays())
+        out["bekker_lowest"] = self.contact.lowest.to_numpy().astype(np.float64)
+        out["bekker_rut"] = self.contact.bekker_rut()
+        surface = out.get("surface_height", np.zeros(self.terrain.shape[:2]))
+        out["rut_depth"] = out["bekker_rut"] - (surface if self.sc.coupling.terrain_feedback else 0.0)
+        return out
+
+
+def steady_means(table: np.ndarray, t_end: float, window_s: float) -> Dict[str, float]:
+    """Means of the wheel columns over [t_end - window, t_end]."""
+    c = {name: i for i, name in enumerate(WHEEL_COLUMNS)}
+    rows = table[(table[:, c["t_s"]] > t_end - window_s - 1e-12) & (table[:, c["t_s"]] <= t_end + 1e-12)]
+    if len(rows) == 0:
+        return {}
+    m = rows.mean(axis=0)
+    sink = max(m[c["sinkage_left_m"]], m[c["sinkage_right_m"]], m[c["sinkage_belt_m"]])
+    return {"window_s": [t_end - window_s, t_end], "drawbar_pull_n": m[c["fx_n"]], "torque_nm": m[c["my_nm"]],
+            "sinkage_m": sink, "fz_n": m[c["fz_n"]], "fy_n": m[c["fy_n"]], "mz_nm": m[c["mz_nm"]],
+            "rut_depth_m": m[c["rut_depth_m"]], "soil_energy_j": rows[-1, c["soil_energy_j"]],
+            "slip_ratio": m[c["slip_ratio"]], "slip_angle_deg": m[c["slip_angle_deg"]],
+            "forward_speed_m_s": m[c["forward_speed_m_s"]], "omega_rad_s": m[c["omega_rad_s"]],
+            "surface_work_j": rows[-1, c["surface_work_j"]], "max_pressure_pa": m[c["max_pressure_pa"]]}
+
+
+def run_wheel(sc: WheelScenario, source: str = "<scenario>", quiet: bool = True) -> Dict:
+    """Run a wheel scenario; returns tables, fields, snapshots and the summary."""
+    sim = WheelRun(sc, source, quiet)
+    res = sim.run()
+    window = sc.steady_window_s or 0.5 * sc.phases[-1].duration_s
+    passes = []
+    for p, t_end in enumerate(res["pass_ends"]):
+        rec = steady_means(res["timeseries"], t_end, window)
+        rec["pass"] = p + 1
+        passes.append(rec)
+    summary = {"scenario": "wheel", "tire": sc.tire.name, "soil": sc.soil.name,
+               "normal_law": sc.contact.normal_law, "terrain": sc.coupling.terrain,
+               "terrain_feedback": sc.coupling.terrain_feedback,
+               "tire_dt_s": sim.steps["dt"], "tire_dt_limit_s": sim.steps["limit"],
+               "terrain_dt_s": sim.steps["terrain_dt"], "substeps_per_update": sim.steps["n_sub"],
+               **{k: v for k, v in passes[-1].items() if k != "pass"}, "passes": passes,
+               "stage_time_s": res["stage_s"],
+               "slip_definition": "SAE: (omega R_e - V_x) / max(omega R_e, V_x), R_e = "
+                                  f"{rolling_radius(sc.phases[-1].drivers, sc.tire):.4f} m"}
+    if not math.isfinite(float(np.nan_to_num(summary.get("sinkage_m", 0.0), nan=np.inf))):
+        raise RuntimeError("the run diverged (non-finite sinkage); reduce tire_dt_s")
+    return {"timeseries": res["timeseries"], "fields": sim.fields(), "snapshots": sim.snapshots,
+            "summary": summary, "sim_time_s": res["sim_time_s"], "wall_time_s": res["wall_time_s"],
+            "n_steps": int(round(res["sim_time_s"] / sim.steps["dt"])), "sim": sim}
+
+
+class Spindle:
+    """Co-simulation at the wheel spindle (seed 004: "interface begins at the wheel spindle").
+
+    A vehicle model in another code owns the spindle's motion.  Each :meth:`advance`
+    takes the spindle pose and velocity, holds the rim to them for ``dt`` (tire
+    sub-steps, contact, terrain updates as in a run) and returns the mean force and
+    moment the soil exerts on the wheel, about the spindle centre, in world axes, which
+    the vehicle model applies to its wheel carrier.  For the deformable tire this is the
+    load the tire passes to the rim once its own inertia has settled (within the
+    tire's transient of a few ms).
+
+        spindle = Spindle(load_scenario("configs/scenarios/rolling_ltx.yaml")[0])
+        out = spindle.advance(position, rotation, velocity, omega, dt=0.01)
+        out["force_n"], out["moment_nm"]
+    """
+
+    def __init__(self, sc: WheelScenario, source: str = "<scenario>"):
+        self.run = WheelRun(sc, source, quiet=True)
+        self.sc = sc
+        drv = sc.phases[0].drivers
+        self.run.place(drv)
+        self.drivers = drv
+        self.tire = self.run.tire
+        self.tire.hold([1] * 6, [0.0] * 6)
+        self.tire.rim_force[None] = [0.0, 0.0, 0.0]
+        self.tire.rim_torque[None] = [0.0, 0.0, 0.0]
+
+    def advance(self, position, rotation, velocity, omega, dt: float) -> Dict[str, np.ndarray]:
+        real = self.tire.info.real_np
+        R = np.asarray(rotation, float)
+        w = np.asarray(omega, float)
+        self.tire.X[None] = np.asarray(position, float).astype(real)
+        self.tire.R[None] = R.astype(real)
+        self.tire.drive_frame[None] = R.astype(real)
+        self.tire.hold([1] * 6, list(np.asarray(velocity, float)) + list(R.T @ w))
+        n = max(1, int(round(dt / self.run.steps["terrain_dt"])))
+        first = self.run.recorder.row
+        if first + n > self.run.recorder.chunk:
+            self.run.recorder.flush()
+            first = 0
+        for _ in range(n):
+            self.run.interval(0, self.drivers)
+        rows = self.run.recorder.buffer.to_numpy()[first:first + n].astype(np.float64)
+        c = {name: i for i, name in enumerate(WHEEL_COLUMNS)}
+        h = heading_frame(self.drivers)
+        f_h = rows[:, [c["fx_n"], c["fy_n"], c["fz_n"]]].mean(axis=0)
+        m_h = rows[:, [c["mx_nm"], c["my_nm"], c["mz_nm"]]].mean(axis=0)
+        # the my column is the driving torque, minus the soil's moment about the spin axis
+        # (the heading's y axis but for camber, which the co-simulation's rotation carries)
+        m_world = h @ np.array([m_h[0], -m_h[1], m_h[2]])
+        return {"force_n": h @ f_h, "moment_nm": m_world, "t_s": self.run.t,
+                "sinkage_m": float(rows[-1, [c["sinkage_left_m"], c["sinkage_right_m"], c["sinkage_belt_m"]]].max())}

@@ -1,0 +1,240 @@
+"""`terratire validate`: the validation cases of the rolling issue, run and reported in one go.
+
+Each case runs shipped scenarios (with ``--set`` style overrides) through the same
+:func:`engine.runner.run_scenario` as ``terratire run``, into sub-directories of the
+validation directory, then checks its numbers against a reference with a stated
+tolerance.  ``report.md`` lists every check (value, reference, tolerance, why that
+tolerance, pass/fail) and links the figures; ``validation.json`` holds the same data.
+
+``quick`` uses fewer points and a coarser tire (Nm = 48): the same physics checks,
+about five times faster.
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Callable, Dict, List, Optional
+
+import numpy as np
+
+from engine.config import CONFIG_ROOT, load_scenario
+from engine.outputs import RunDirectory
+
+SCENARIOS = CONFIG_ROOT / "scenarios"
+LTX_SCENARIOS = {"rolling_ltx.yaml", "cornering_ltx.yaml"}   # quick mode coarsens these tires
+
+
+def bekker_rigid_wheel_sinkage(load_n: float, diameter_m: float, width_m: float, n: float, k_c: float,
+                               k_phi: float) -> float:
+    """Bekker's closed form z0 = [3 W / ((3 - n)(k_c + b k_phi) sqrt(D))]^(2 / (2n + 1))."""
+    return (3.0 * load_n / ((3.0 - n) * (k_c + width_m * k_phi) * math.sqrt(diameter_m))) ** (2.0 / (2.0 * n + 1.0))
+
+
+class Validation:
+    """Runs cases, collects checks and figures, writes the report."""
+
+    def __init__(self, out: Path, quick: bool = False, threads: Optional[int] = None, quiet: bool = True,
+                 run: Optional[Callable] = None):
+        from engine.runner import run_scenario
+
+        self.out = Path(out)
+        self.dir = RunDirectory(self.out)
+        self.quick = quick
+        self.threads = threads
+        self.quiet = quiet
+        self.checks: List[Dict] = []
+        self.figures: List[str] = []
+        self._run = run or run_scenario
+
+    def run(self, scenario: str, name: str, overrides: List[str]) -> Dict:
+        if self.quick and scenario in LTX_SCENARIOS:
+            overrides = ["tire.masses_per_plane=48"] + overrides
+        res = self._run(SCENARIOS / scenario, overrides + ["figures=false"], self.out / name, quiet=True,
+                        threads=self.threads)
+        return res["summary"]
+
+    def check(self, case: str, quantity: str, value: float, reference: str, ok: bool, tolerance: str,
+              why: str) -> None:
+        self.checks.append({"case": case, "quantity": quantity, "value": value, "reference": reference,
+                            "pass": bool(ok), "tolerance": tolerance, "why": why})
+
+    # ------------------------------------------------------------------ cases
+    def case_bekker_closed_form(self) -> None:
+        sc, _ = load_scenario(SCENARIOS / "bekker_rigid_wheel.yaml")
+        for n, k_c, k_phi in ((0.9, sc.soil.bekker.k_c, sc.soil.bekker.k_phi), (1.0, 52.53e3, 1127.97e3)):
+            s = self.run("bekker_rigid_wheel.yaml", f"bekker_n{n:g}",
+                         [f"soil.bekker.n={n}", f"soil.bekker.k_c={k_c}", f"soil.bekker.k_phi={k_phi}"])
+            load = sc.phases[-1].drivers.vertical_load_n
+            z0 = bekker_rigid_wheel_sinkage(load, 2 * sc.tire.unloaded_radius_m, sc.tire.width_m, n, k_c, k_phi)
+            err = s["sinkage_m"] / z0 - 1.0
+            self.check("Bekker closed form, rigid wheel", f"steady sinkage, n = {n:g}", s["sinkage_m"],
+                       f"z0 = {z0 * 1e3:.2f} mm", abs(err) <= 0.10, "10 %",
+                       "the closed form replaces the rim by a parabola (error grows with z/D) and takes the "
+                       "whole contact as unloaded virgin soil; node sampling adds ~1 node spacing of arc")
+
+    def slip_sweep(self, loads, slips, extra: List[str], tag: str) -> Dict:
+        table = {}
+        for load in loads:
+            for s in slips:
+                table[(load, s)] = self.run("rolling_ltx.yaml", f"{tag}_{int(load)}N_s{s:g}",
+                                            extra + [f"drivers.vertical_load_n={load}",
+                                                     f"drivers.slip_ratio={s}", "phases.1.duration_s=1.2",
+                                                     "coupling.terrain=false", "snapshot_times_s=[]"])
+        return table
+
+    def case_ltx_slip(self) -> None:
+        loads = [2000.0, 4000.0, 6000.0]
+        slips = [0.0, 0.1, 0.3] if self.quick else [0.0, 0.05, 0.1, 0.2, 0.4, 0.8]
+        t = self.slip_sweep(loads, slips, [], "slip")
+        dp0 = [t[(w, 0.0)]["drawbar_pull_n"] for w in loads]
+        self.check("LTX on sandy loam 11 %", "drawbar pull at zero slip (2/4/6 kN)", max(dp0), "< 0 (thesis Fig. 4-13)",
+                   max(dp0) < 0.0, "sign", "a towed wheel at zero slip must pull a negative drawbar (rolling resistance)")
+        rising = all(t[(w, slips[1])]["drawbar_pull_n"] > t[(w, 0.0)]["drawbar_pull_n"] for w in loads)
+        self.check("LTX on sandy loam 11 %", "drawbar pull rises with slip at small slip", float(rising),
+                   "true (thesis Fig. 4-13)", rising, "sign", "traction grows with shear displacement")
+        sink = [np.mean([t[(w, s)]["sinkage_m"] for s in slips]) for w in loads]
+        self.check("LTX on sandy loam 11 %", "sinkage rises with load", sink[-1], "monotone (thesis Fig. 4-17)",
+                   bool(np.all(np.diff(sink) > 0)), "monotone", "Bekker pressure grows with sinkage")
+        torque_ok = all(np.all(np.diff([t[(w, s)]["torque_nm"] for s in slips]) > 0) for w in loads)
+        self.check("LTX on sandy loam 11 %", "driving torque rises with slip", float(torque_ok),
+                   "monotone (thesis Fig. 4-19)", torque_ok, "monotone", "shear stress grows with slip")
+        self.figures.append(self.figure_slip(t, loads, slips))
+
+    def case_lateral(self) -> None:
+        angles = [0.0, 5.0, 10.0, 20.0] if self.quick else [0.0, 2.5, 5.0, 10.0, 15.0, 20.0, 25.0]
+        fy, dp, bull = [], [], {}
+        for a in angles:
+            s = self.run("rolling_ltx.yaml", f"angle_{a:g}",
+                         [f"drivers.slip_angle_deg={a}", "phases.1.duration_s=1.2", "coupling.terrain=false",
+                          "snapshot_times_s=[]"])
+            fy.append(abs(s["fy_n"]))
+            dp.append(s["drawbar_pull_n"])
+        self.check("LTX cornering", "|Fy| rises with slip angle (small angles)", fy[2],
+                   "monotone to 10 deg (thesis Fig. 4-23)", bool(np.all(np.diff(fy[:3]) > 0)), "monotone",
+                   "lateral shear displacement grows with slip angle")
+        gain = np.diff(fy) / np.diff(angles)
+        self.check("LTX cornering", "|Fy| levels off", float(gain[-1] / max(gain[0], 1e-9)),
+                   "last slope < first slope", gain[-1] < gain[0], "ratio < 1",
+                   "the Mohr-Coulomb envelope bounds the lateral shear")
+        i10 = angles.index(10.0)
+        self.check("LTX cornering", "drawbar pull at 10 deg below 0 deg (10 % slip)", dp[i10], f"< {dp[0]:.0f} N",
+                   dp[i10] < dp[0], "sign", "lateral shear takes part of the envelope (thesis Fig. 4-26)")
+        for a in (10.0, 20.0):
+            s = self.run("rolling_ltx.yaml", f"angle_{a:g}_nobulldoze",
+                         [f"drivers.slip_angle_deg={a}", "phases.1.duration_s=1.2", "coupling.terrain=false",
+                          "contact.bulldozing=false", "snapshot_times_s=[]"])
+            bull[a] = fy[angles.index(a)] - abs(s["fy_n"])
+        s0 = self.run("rolling_ltx.yaml", "angle_0_nobulldoze",
+                      ["phases.1.duration_s=1.2", "coupling.terrain=false", "contact.bulldozing=false",
+                       "snapshot_times_s=[]"])
+        self.check("LTX cornering", "bulldozing force at 0 deg", abs(fy[0] - abs(s0["fy_n"])), "0 N",
+                   abs(fy[0] - abs(s0["fy_n"])) < 1e-6 + 1e-9 * abs(fy[0]), "1e-6 N",
+                   "no lateral sliding, no sidewall bulldozing")
+        self.check("LTX cornering", "bulldozing grows with slip angle (10 -> 20 deg)", bull[20.0],
+                   f"> {bull[10.0]:.1f} N", bull[20.0] > bull[10.0] > 0, "monotone", "swept soil volume grows")
+        self.figures.append(self.figure_lateral(angles, fy, dp))
+
+    def case_envelope(self) -> None:
+        s = self.run("cornering_ltx.yaml", "envelope", ["phases.1.duration_s=0.6", "snapshot_times_s=[0.5,0.9]",
+                                                         "coupling.terrain=false"])
+        with np.load(self.out / "envelope" / "contact_snapshots.npz") as f:
+            p, tau = f["pressure"], f["tau"]
+        sc, _ = load_scenario(SCENARIOS / "cornering_ltx.yaml")
+        limit = sc.soil.shear.cohesion_pa + p * math.tan(math.radians(sc.soil.shear.friction_angle_deg))
+        ratio = np.where(p > 0, np.linalg.norm(tau, axis=-1) / limit, 0.0)
+        self.check("Shear envelope", "max |tau| / (c + sigma tan phi) over nodes", float(ratio.max()), "<= 1",
+                   ratio.max() <= 1.0 + 1e-6, "1e-6", "tau = tau_max (1 - exp(-j/K)) by construction")
+        del s
+
+    def case_multipass(self) -> None:
+        s = self.run("multipass_rigid.yaml", "multipass", [])
+        p = s["passes"]
+        ok_sink = p[1]["sinkage_m"] < p[0]["sinkage_m"] and p[2]["sinkage_m"] < p[0]["sinkage_m"]
+        ok_pull = p[1]["drawbar_pull_n"] > p[0]["drawbar_pull_n"] and p[2]["drawbar_pull_n"] > p[0]["drawbar_pull_n"]
+        self.check("Multi-pass", "sinkage of passes 2, 3 below pass 1",
+                   p[1]["sinkage_m"] / p[0]["sinkage_m"], "< 1 (thesis Fig. 4-29)", ok_sink, "sign",
+                   "the rut is reloaded along Wong's stiff reloading line")
+        self.check("Multi-pass", "drawbar pull of passes 2, 3 above pass 1",
+                   p[1]["drawbar_pull_n"] - p[0]["drawbar_pull_n"], "> 0 (thesis Fig. 4-29)", ok_pull, "sign",
+                   "less new compaction, less compaction resistance")
+
+    def case_energy(self) -> None:
+        s = self.run("press_release_rigid.yaml", "energy", ["phases.1.duration_s=0.2"])
+        ratio = s["soil_energy_j"] / s["surface_work_j"] if s["surface_work_j"] else float("nan")
+        self.check("Energy", "soil deformation energy / work of contact loads on the surface", ratio, "1",
+                   abs(ratio - 1.0) <= 0.25, "25 %",
+                   "the surface work is sampled at the load points (one per node) while the cells integrate "
+                   "sigma dh through depth with Boussinesq spreading; point loads near the surface and the "
+                   "contact-pressure cap make the two differ by the spread of stress between load points")
+
+    # ------------------------------------------------------------------ figures, report
+    def figure_slip(self, t, loads, slips) -> str:
+        import matplotlib.pyplot as plt
+
+        fig, axes = plt.subplots(1, 3, figsize=(13, 3.8), constrained_layout=True)
+        for w in loads:
+            rows = [t[(w, s)] for s in slips]
+            axes[0].plot(slips, [r["drawbar_pull_n"] for r in rows], "o-", label=f"{w / 1e3:g} kN")
+            axes[1].plot(slips, [r["sinkage_m"] * 1e3 for r in rows], "o-", label=f"{w / 1e3:g} kN")
+            axes[2].plot(slips, [r["torque_nm"] for r in rows], "o-", label=f"{w / 1e3:g} kN")
+        for ax, lab in zip(axes, ("drawbar pull [N]", "sinkage [mm]", "driving torque [N m]")):
+            ax.set_xlabel("slip ratio (SAE) [-]")
+            ax.set_ylabel(lab)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
+        axes[0].set_title("LTX on sandy loam 11 %: drawbar pull")
+        axes[1].set_title("sinkage")
+        axes[2].set_title("driving torque")
+        self.dir.save_figure(fig, "slip_curves.png")
+        plt.close(fig)
+        return "slip_curves.png"
+
+    def figure_lateral(self, angles, fy, dp) -> str:
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(1, 2, figsize=(10, 3.8), constrained_layout=True)
+        ax[0].plot(angles, fy, "o-")
+        ax[0].set_xlabel("slip angle [deg]")
+        ax[0].set_ylabel("|lateral force| [N]")
+        ax[0].set_title("LTX, 4 kN, 10 % slip: lateral force")
+        ax[1].plot(angles, dp, "o-")
+        ax[1].set_xlabel("slip angle [deg]")
+        ax[1].set_ylabel("drawbar pull [N]")
+        ax[1].set_title("drawbar pull against slip angle")
+        for a in ax:
+            a.grid(alpha=0.3)
+        self.dir.save_figure(fig, "lateral.png")
+        plt.close(fig)
+        return "lateral.png"
+
+    def report(self) -> Dict:
+        passed = sum(c["pass"] for c in self.checks)
+        lines = ["# terratire validation report", "",
+                 f"{passed} of {len(self.checks)} checks pass{' (quick mode: Nm = 48, fewer points)' if self.quick else ''}.",
+                 "", "| case | quantity | value | reference | tolerance | result | why this tolerance |",
+                 "|---|---|---|---|---|---|---|"]
+        for c in self.checks:
+            v = c["value"]
+            val = f"{v:.4g}" if isinstance(v, (int, float)) and math.isfinite(v) else str(v)
+            lines.append(f"| {c['case']} | {c['quantity']} | {val} | {c['reference']} | {c['tolerance']} | "
+                         f"{'pass' if c['pass'] else '**FAIL**'} | {c['why']} |")
+        lines += [""] + [f"![{f}]({f})" for f in self.figures]
+        self.dir.write_text("report.md", "\n".join(lines) + "\n")
+        rec = {"passed": passed, "total": len(self.checks), "quick": self.quick, "checks": self.checks}
+        self.dir.write_json("validation.json", rec)
+        return rec
+
+
+CASES = ("bekker_closed_form", "ltx_slip", "lateral", "envelope", "multipass", "energy")
+
+
+def run_validation(out: Path, quick: bool = False, cases=CASES, threads: Optional[int] = None) -> Dict:
+    v = Validation(out, quick=quick, threads=threads)
+    for name in cases:
+        getattr(v, f"case_{name}")()
+    return v.report()
+
+
+if __name__ == "__main__":  # pragma: no cover
+    print(json.dumps(run_validation(Path("runs/validate")), indent=2))

@@ -1,0 +1,204 @@
+"""Tire-soil contact per node (MODEL.md section 3) and the hand-off of its reactions to the terrain.
+
+``func_soil_force`` is called for every node inside the tire's sub-step loop
+(kernels.tire_dynamics), so contact is as fine in time as the tire.  ``soil`` is an
+``engine.contact.SoilContact`` object passed as a template: its fields are
+
+    prm            0-d vector, see the C_* indices below
+    surface        (nx, ny) column surface height (m): the compacted terrain when
+                   terrain feedback is on, zeros otherwise
+    lowest         (nx, ny) lowest node elevation ever reached over the column (m): the
+                   Bekker law's memory of its largest sinkage (Wong's unloading line)
+    node_area, node_arc, node_side   (N) contact area, circumferential length, and
+                   +1 / -1 for a left / right sidewall node (0 otherwise)
+    shear_disp     (N) vec2 Janosi shear displacement (circumferential, lateral), m
+    pressure, sinkage, tau (N)       outputs of the last sub-step
+    acc_force, acc_xy, acc_weight (N), acc_steps (0-d), acc_pressure_max (0-d)
+                   reactions on the soil accumulated since the last terrain update
+
+Normal laws (static ``law``): 0 penalty sigma = k_n delta + c_n d(delta)/dt into the
+current surface; 1 Bekker p = k z^n, k = k_c / b + k_phi, z below the surface, with
+Wong's unloading/reloading line p = p_u - k_u (z_u - z), k_u = k0 + A_u z_u under the
+largest sinkage z_u the column has seen (k_u = 0, or ``unloading: plastic``, means
+no rebound: the pressure drops to zero as soon as the node rises); 2 Grahn: Bekker with k (dz/dt / v_ref)^a on
+the virgin branch when the penetration speed exceeds v_ref.  The normal force sigma A
+acts towards the axle (-e_r).
+
+Shear (Janosi-Hanamoto): j accumulates the node's velocity relative to the (resting)
+soil along its circumferential and lateral axes while in contact and resets when the
+node leaves.  tau = tau_max (1 - exp(-jhat)), jhat = |(j_c / K_x, j_y / K_y)|, opposite
+to j, tau_max = c + sigma tan(phi): |tau| never exceeds the Mohr-Coulomb envelope, and
+under combined slip the two directions share it (the thesis' elliptic constraint with
+equal strength in both directions is this circle).
+
+Bulldozing (Wong's passive earth pressure, thesis 3.3.3): a sidewall node moving
+towards its own outer side by the lateral part of its sliding velocity pushes soil:
+F = l (1/2 gamma Z^2 N_phi + 2 c Z sqrt(N_phi)) sin(beta) along -e_y, with l the node's
+circumferential length, Z its sinkage and beta the angle of its horizontal motion to
+the wheel plane.  Only the outer sidewall bulldozes, and it is zero at zero slip angle.
+"""
+import taichi as ti
+
+C_K = 0            # k_c / b + k_phi
+C_N = 1
+C_K0 = 2           # Wong unloading modulus k_u = k0 + A_u z_u
+C_AU = 3
+C_COHESION = 4
+C_TAN_PHI = 5
+C_KX = 6
+C_KY = 7
+C_GAMMA = 8        # soil unit weight N/m^3
+C_NPHI = 9         # tan^2(45 deg + phi / 2)
+C_KPEN = 10        # penalty Pa/m
+C_CPEN = 11        # penalty damping Pa s/m
+C_GRAHN_A = 12
+C_GRAHN_V0 = 13
+C_ORIGIN_X = 14
+C_ORIGIN_Y = 15
+C_DX = 16
+C_SHEAR = 17       # 1 on, 0 off
+C_BULLDOZE = 18
+C_PLASTIC = 19     # 1: no rebound (vertical unloading line), as Bekker's closed forms assume
+C_SIZE = 20
+
+
+@ti.func
+def func_column(x, y, prm, nx: ti.i32, ny: ti.i32):
+    """(i, j, inside) of the column holding (x, y)."""
+    i = ti.cast(ti.floor((x - prm[C_ORIGIN_X]) / prm[C_DX]), ti.i32)
+    j = ti.cast(ti.floor((y - prm[C_ORIGIN_Y]) / prm[C_DX]), ti.i32)
+    inside = 0 <= i < nx and 0 <= j < ny
+    return i, j, inside
+
+
+@ti.func
+def func_surface_height(x, y, prm, surface):
+    """Bilinear surface height between column centres; 0 (undisturbed) off the grid."""
+    nx, ny = surface.shape[0], surface.shape[1]
+    fx = (x - prm[C_ORIGIN_X]) / prm[C_DX] - 0.5
+    fy = (y - prm[C_ORIGIN_Y]) / prm[C_DX] - 0.5
+    i0 = ti.cast(ti.floor(fx), ti.i32)
+    j0 = ti.cast(ti.floor(fy), ti.i32)
+    tx = fx - i0
+    ty = fy - j0
+    h = 0.0
+    for a, b in ti.static(ti.ndrange(2, 2)):
+        i = i0 + a
+        j = j0 + b
+        w = (tx if a == 1 else 1.0 - tx) * (ty if b == 1 else 1.0 - ty)
+        if 0 <= i < nx and 0 <= j < ny:
+            h += w * surface[i, j]
+    return h
+
+
+@ti.func
+def func_soil_force(n: ti.i32, p, v, Ec, Ey, Er, dt, soil: ti.template(), law: ti.template()):
+    """Force of the soil on node n (world); records the reaction for the terrain."""
+    prm = soil.prm[None]
+    nx, ny = soil.lowest.shape[0], soil.lowest.shape[1]
+    sigma = 0.0
+    depth = 0.0
+    H = 0.0
+    i, j, inside = func_column(p[0], p[1], prm, nx, ny)
+    if p[2] < 0.0:        # compaction only lowers the surface (H <= 0): nodes above z = 0 are free
+        H = func_surface_height(p[0], p[1], prm, soil.surface)
+        depth = H - p[2]                               # below the current surface
+    if depth > 0.0:
+        if ti.static(law == 0):
+            sigma = ti.max(0.0, prm[C_KPEN] * depth - prm[C_CPEN] * v[2])
+        else:
+            z_u = 0.0
+            if inside:
+                z_u = ti.max(0.0, H - soil.lowest[i, j])
+            k = prm[C_K]
+            if depth >= z_u:                            # virgin loading
+                if ti.static(law == 2):
+                    rate = -v[2]
+                    if rate > prm[C_GRAHN_V0]:
+                        k *= ti.pow(rate / prm[C_GRAHN_V0], prm[C_GRAHN_A])
+                sigma = k * ti.pow(depth, prm[C_N])
+                if inside:
+                    soil.lowest[i, j] = ti.min(soil.lowest[i, j], p[2])
+            else:                                       # Wong's unloading / reloading line
+                k_u = prm[C_K0] + prm[C_AU] * z_u
+                if k_u > 0.0 and prm[C_PLASTIC] == 0.0:
+                    p_u = k * ti.pow(z_u, prm[C_N])
+                    sigma = ti.max(0.0, p_u - k_u * (z_u - depth))
+    f = ti.Vector([0.0, 0.0, 0.0])
+    tau = ti.Vector([0.0, 0.0])
+    area = soil.node_area[n]
+    if sigma > 0.0:
+        f = -sigma * area * Er
+        if prm[C_SHEAR] > 0.0:
+            jd = soil.shear_disp[n] + dt * ti.Vector([v.dot(Ec), v.dot(Ey)])
+            soil.shear_disp[n] = jd
+            jhat = ti.sqrt((jd[0] / prm[C_KX]) ** 2 + (jd[1] / prm[C_KY]) ** 2)
+            jn = jd.norm()
+            if jn > 0.0:
+                tau_mag = (prm[C_COHESION] + sigma * prm[C_TAN_PHI]) * (1.0 - ti.exp(-jhat))
+                tau = -tau_mag * jd / jn
+                f += area * (tau[0] * Ec + tau[1] * Ey)
+        side = soil.node_side[n]
+        if prm[C_BULLDOZE] > 0.0 and side != 0.0:
+            v_lat = v.dot(Ey)
+            v_hor = ti.sqrt(v[0] * v[0] + v[1] * v[1])
+            if side * v_lat > 0.0 and v_hor > 1e-9:
+                nphi = prm[C_NPHI]
+                per_width = 0.5 * prm[C_GAMMA] * depth * depth * nphi + 2.0 * prm[C_COHESION] * depth * ti.sqrt(nphi)
+                f += -side * soil.node_arc[n] * per_width * ti.min(1.0, ti.abs(v_lat) / v_hor) * Ey
+        # the reaction loads the soil at the node's surface point
+        soil.acc_force[n] += -f
+        w = ti.abs(f[2]) + 1e-30
+        soil.acc_xy[n] += w * ti.Vector([p[0], p[1]])
+        soil.acc_weight[n] += w
+        soil.acc_pressure_max[None] = ti.max(soil.acc_pressure_max[None], sigma)
+    else:
+        soil.shear_disp[n] = ti.Vector([0.0, 0.0])
+    soil.pressure[n] = sigma
+    soil.sinkage[n] = ti.max(0.0, -p[2])
+    soil.tau[n] = tau
+    return f
+
+
+@ti.kernel
+def kernel_loads_to_terrain(n_nodes: ti.i32, soil: ti.template(), cap: ti.template(), load_xy: ti.template(),
+                            load_force: ti.template(), load_count: ti.template(), stress_cap: ti.template()):
+    """Mean reactions since the last update become the terrain's load list; accumulators reset.
+
+    ``cap`` (static) also sets the terrain's stress cap to the largest contact pressure
+    of the interval (see kernels.subsoil_stress.kernel_stress_grid).
+    """
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        steps = ti.max(1, soil.acc_steps[None])
+        k = 0
+        for n in range(n_nodes):
+            if soil.acc_weight[n] > 0.0:
+                load_xy[k] = soil.acc_xy[n] / soil.acc_weight[n]
+                load_force[k] = soil.acc_force[n] / steps
+                k += 1
+            soil.acc_force[n] = ti.Vector([0.0, 0.0, 0.0])
+            soil.acc_xy[n] = ti.Vector([0.0, 0.0])
+            soil.acc_weight[n] = 0.0
+        load_count[None] = k
+        if ti.static(cap):
+            stress_cap[None] = soil.acc_pressure_max[None]
+        soil.acc_pressure_max[None] = 0.0
+        soil.acc_steps[None] = 0
+
+
+@ti.kernel
+def kernel_surface_work(load_xy: ti.template(), load_force: ti.template(), load_count: ti.template(),
+                        prm: ti.template(), surface_before: ti.template(), surface: ti.template(),
+                        work_out: ti.template()):
+    """Work of the loads on the soil surface over one terrain update: sum F_z dH at the loads.
+
+    ``surface_before`` is then brought up to date.
+    """
+    nx, ny = surface.shape[0], surface.shape[1]
+    for k in range(load_count[None]):
+        i, j, inside = func_column(load_xy[k][0], load_xy[k][1], prm[None], nx, ny)
+        if inside:
+            work_out[None] += load_force[k][2] * (surface[i, j] - surface_before[i, j])
+    for i, j in surface:
+        surface_before[i, j] = surface[i, j]

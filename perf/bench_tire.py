@@ -1,0 +1,88 @@
+"""Tire sub-step benchmark: microseconds per sub-step of the 3-layer tire, one CPU thread.
+
+Cases (issue 3): the calibrated Michelin LTX A/T2 with Nm = 72, 100 and 200 masses per
+plane, f32 and f64, (a) in free flight (elements, rim, integration only) and (b) settled
+3 cm into sandy loam 11 % with Bekker contact, Janosi shear and bulldozing at every node
+(the rolling runs' inner loop).  Also reports each tire's largest stable dt and the
+real-time cost it implies (us per sub-step / dt = wall/sim of the tire alone).
+
+    python -m perf.bench_tire [--nm 72 100 200] [--precision f32 f64] [--steps 20000]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import platform
+import time
+from pathlib import Path
+
+
+def time_case(nm: int, precision: str, contact: bool, steps: int, threads: int = 1, arch: str = "cpu"):
+    from engine import backend
+    from engine.config import ContactOptions, TerrainGrid, load_soil, read_yaml, validate
+    from engine.config import TireSpec
+    from engine.contact import SoilContact
+    from engine.tire import Tire, stable_time_step
+
+    backend.init(arch, threads, precision)
+    data = read_yaml(Path(__file__).resolve().parent.parent / "configs/tires/michelin_ltx_at2.yaml")
+    data["masses_per_plane"] = nm
+    spec = validate(TireSpec, data, "michelin_ltx_at2.yaml")
+    tire = Tire(spec, ground=None)
+    dt = 0.5 * stable_time_step(spec)
+    if contact:
+        grid = TerrainGrid(length_m=2.0, width_m=1.0, spacing_m=0.02, depth_m=0.5, cells_per_column=1)
+        tire.attach_soil(SoilContact(spec, tire.pos.shape[0], load_soil("sandy_loam_11"), ContactOptions(), grid))
+        tire.place(height=spec.unloaded_radius_m - 0.03, velocity=(1.0, 0.0, 0.0),
+                   omega=(0.0, 1.1 / spec.unloaded_radius_m, 0.0))
+        tire.hold([1, 1, 1, 1, 1, 1], [1.0, 0.0, 0.0, 0.0, 1.1 / spec.unloaded_radius_m, 0.0])
+    else:
+        tire.gravity[None] = [0.0, 0.0, 0.0]
+        tire.place(height=2.0, velocity=(1.0, 0.0, 0.0))
+    tire.step(100, dt, ground=contact)          # compile
+    backend.sync()
+    best = math.inf
+    for _ in range(3):
+        t0 = time.perf_counter()
+        tire.step(steps, dt, ground=contact)
+        backend.sync()
+        best = min(best, (time.perf_counter() - t0) / steps)
+    n_contact = int((tire.soil_contact.pressure.to_numpy() > 0).sum()) if contact else 0
+    return {"nm": nm, "nodes": 3 * nm, "precision": precision, "contact": contact, "threads": threads,
+            "arch": arch, "us_per_substep": best * 1e6, "stable_dt_s": 2 * dt, "run_dt_s": dt,
+            "tire_wall_per_sim": best / dt, "nodes_in_contact": n_contact}
+
+
+def main(nms=(72, 100, 200), precisions=("f32", "f64"), steps=20000, out_dir=Path("perf/results"), arch="cpu"):
+    rows = []
+    for precision in precisions:
+        for nm in nms:
+            for contact in (False, True):
+                rows.append(time_case(nm, precision, contact, steps, arch=arch))
+    header = f"{'Nm':>4s} {'nodes':>5s} {'prec':4s} {'contact':7s} {'us/substep':>10s} {'stable dt':>10s} " \
+             f"{'run dt':>9s} {'wall/sim':>8s} {'in contact':>10s}"
+    print(header)
+    print("-" * len(header))
+    for r in rows:
+        print(f"{r['nm']:4d} {r['nodes']:5d} {r['precision']:4s} {'soil' if r['contact'] else 'none':7s} "
+              f"{r['us_per_substep']:10.2f} {r['stable_dt_s']:10.3e} {r['run_dt_s']:9.2e} "
+              f"{r['tire_wall_per_sim']:8.2f} {r['nodes_in_contact']:10d}")
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    rec = {"benchmark": "tire", "machine": {"platform": platform.platform(), "processor": platform.processor(),
+                                            "cpu_count": __import__("os").cpu_count()}, "rows": rows}
+    path = out_dir / "bench_tire.json"
+    path.write_text(json.dumps(rec, indent=2))
+    print(f"wrote {path}")
+    return rec
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--nm", type=int, nargs="+", default=[72, 100, 200])
+    ap.add_argument("--precision", nargs="+", default=["f32", "f64"])
+    ap.add_argument("--steps", type=int, default=20000)
+    ap.add_argument("--out", type=Path, default=Path("perf/results"))
+    a = ap.parse_args()
+    main(a.nm, a.precision, a.steps, a.out)
