@@ -105,8 +105,9 @@ def init(arch: str = "cpu", threads: Optional[int] = None, precision: str = "f64
         raise BackendError("arch=cuda requested but this Taichi build or machine has no CUDA device")
 
     real = ti.f64 if precision == "f64" else ti.f32
-    kwargs = dict(default_fp=real, default_ip=ti.i32, debug=debug,
-                  log_level=os.environ.get("TERRATIRE_TI_LOG", "warn"))
+    kwargs = dict(default_fp=real, default_ip=ti.i32, debug=debug)
+    if "TI_LOG_LEVEL" not in os.environ:        # Taichi warns when both are given
+        kwargs["log_level"] = os.environ.get("TERRATIRE_TI_LOG", "warn")
     if resolved == "cpu":
         kwargs["arch"] = ti.cpu
         if threads is not None:

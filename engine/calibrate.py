@@ -30,10 +30,10 @@ def calibrate_tire(spec: TireSpec, loads_n: Sequence[float], deflections_m: Sequ
     data = spec.model_dump()
     scale = dict(data["element_scale"])
     history = []
+    tire = Tire(spec)                 # one set of fields: a new Tire per trial would recompile the kernels
     for _ in range(iterations):
         data["element_scale"] = dict(scale)
-        trial = TireSpec.model_validate(data)
-        tire = Tire(trial)
+        tire.set_spec(TireSpec.model_validate(data))
         model = np.array([static_load(tire, f)["deflection_m"] for f in loads])
         ratio = float(np.exp(np.mean(np.log(model / meas))))
         history.append({"rim_scale": scale["rim"], "deflections_m": model.tolist(), "ratio": ratio})
@@ -49,3 +49,23 @@ def calibrate_tire(spec: TireSpec, loads_n: Sequence[float], deflections_m: Sequ
         "iterations": len(history),
     }
     return {"spec": TireSpec.model_validate(data), "history": history}
+
+
+def write_tire_file(path, spec: TireSpec, source=None) -> None:
+    """Write a calibrated tire file atomically, with a header saying where it came from."""
+    import datetime as _dt
+    from pathlib import Path
+
+    import yaml
+
+    from engine.outputs import _atomic_bytes, _jsonable
+
+    cal = spec.calibration or {}
+    head = [f"# {spec.name}: calibrated by `terratire calibrate` on {_dt.date.today().isoformat()}"
+            + (f" from {source}" if source else ""),
+            "# Units: SI (m, kg, N/m).  element_scale was fitted to these rigid-ground points:"]
+    for f, m, d in zip(cal.get("loads_n", []), cal.get("measured_deflection_m", []),
+                       cal.get("model_deflection_m", [])):
+        head.append(f"#   {f:.1f} N: measured {m * 1e3:.2f} mm, model {d * 1e3:.2f} mm")
+    body = yaml.safe_dump(_jsonable(spec.model_dump()), sort_keys=False)
+    _atomic_bytes(Path(path), ("\n".join(head) + "\n" + body).encode())

@@ -25,7 +25,15 @@ EXAMPLES = {
   terratire info --json""",
     "bench": """examples:
   terratire bench stress --threads 1 2 --precision f32 f64
-  terratire bench stress --quick --out perf/results""",
+  terratire bench stress --quick --out perf/results
+  terratire bench tire --nm 72 100 200 --precision f32 f64""",
+    "validate": """examples:
+  terratire validate --out runs/validate
+  terratire validate --quick --cases bekker_closed_form multipass""",
+    "calibrate": """examples:
+  terratire calibrate configs/tires/michelin_ltx_at2.yaml --line 215174 -192.64 --loads 5128 11022 \
+      --out configs/tires/ltx_calibrated.yaml
+  terratire calibrate my_tire.yaml --points 2000:0.0065 4000:0.0129 --out my_tire_calibrated.yaml""",
 }
 
 
@@ -73,13 +81,95 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("bench", help="benchmarks (tables + JSON); see perf/",
                        description="Benchmarks from perf/: print a table and write JSON.",
                        epilog=EXAMPLES["bench"], formatter_class=fmt)
-    p.add_argument("case", choices=["stress"], help="which benchmark")
+    p.add_argument("case", choices=["stress", "tire"], help="which benchmark")
+    p.add_argument("--nm", type=int, nargs="+", default=[72, 100, 200], help="tire: masses per plane")
     p.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     p.add_argument("--precision", nargs="+", choices=["f32", "f64"], default=["f32", "f64"])
     p.add_argument("--arch", choices=["cpu", "cuda"], default="cpu")
     p.add_argument("--quick", action="store_true", help="smaller problems and fewer repeats")
     p.add_argument("--out", type=Path, default=Path("perf/results"))
+
+    p = sub.add_parser("validate", help="run the validation cases and write report.md",
+                       description="Run the validation cases (Bekker closed form, slip and slip-angle sweeps, "
+                                   "shear envelope, bulldozing, multi-pass, energy) and write report.md, "
+                                   "validation.json and figures into the output directory.",
+                       epilog=EXAMPLES["validate"], formatter_class=fmt)
+    p.add_argument("--out", type=Path, default=Path("runs/validate"))
+    p.add_argument("--quick", action="store_true", help="coarser tire (Nm = 48) and fewer points")
+    p.add_argument("--threads", type=int, help="CPU threads")
+    p.add_argument("--cases", nargs="+", help="subset of cases (default all)")
+
+    p = sub.add_parser("calibrate", help="fit a tire's element stiffness to a load-deflection curve",
+                       description="Fit the per-element rim stiffness scale of a lumped 3-layer tire so that "
+                                   "its static rigid-ground deflections match measured ones, and write the "
+                                   "calibrated tire file.",
+                       epilog=EXAMPLES["calibrate"], formatter_class=fmt)
+    p.add_argument("tire", type=Path, help="tire YAML file")
+    g = p.add_mutually_exclusive_group(required=True)
+    g.add_argument("--points", nargs="+", metavar="LOAD_N:DEFLECTION_M", help="measured pairs")
+    g.add_argument("--line", nargs=2, type=float, metavar=("SLOPE_N_M", "OFFSET_N"),
+                   help="measured line F = slope d + offset (give --loads)")
+    p.add_argument("--loads", nargs="+", type=float, help="loads (N) at which to use --line")
+    p.add_argument("--out", type=Path, required=True, help="calibrated tire file to write")
+    p.add_argument("--threads", type=int)
     return parser
+
+
+def parse_points(items):
+    pts = []
+    for item in items:
+        try:
+            load, defl = (float(v) for v in item.split(":"))
+        except ValueError:
+            raise BadInput(f"--points {item!r}: expected LOAD_N:DEFLECTION_M, e.g. 5128:0.0247") from None
+        if load <= 0 or defl <= 0:
+            raise BadInput(f"--points {item!r}: load and deflection must be > 0")
+        pts.append((load, defl))
+    return pts
+
+
+def cmd_calibrate(args) -> int:
+    from engine import backend
+    from engine.calibrate import calibrate_tire, points_from_line, write_tire_file
+    from engine.config import TireSpec, read_yaml, validate
+
+    spec = validate(TireSpec, read_yaml(args.tire), args.tire)
+    if spec.model != "lumped_3layer":
+        raise BadInput(f"{args.tire}: model: calibration needs model lumped_3layer (got {spec.model!r})")
+    if args.points:
+        pts = parse_points(args.points)
+        loads, defl = [p[0] for p in pts], [p[1] for p in pts]
+    else:
+        if not args.loads:
+            raise BadInput("--line needs --loads LOAD_N [LOAD_N ...]")
+        loads = list(args.loads)
+        defl = points_from_line(args.line[0], args.line[1], loads)
+        if any(d <= 0 for d in defl):
+            raise BadInput(f"--line {args.line[0]:g} {args.line[1]:g}: gives a deflection <= 0 at one of --loads")
+    backend.init("cpu", args.threads, "f64")
+    res = calibrate_tire(spec, loads, defl)
+    write_tire_file(args.out, res["spec"], source=args.tire)
+    cal = res["spec"].calibration
+    for f, m, d in zip(loads, defl, cal["model_deflection_m"]):
+        print(f"load {f:9.1f} N: measured {m * 1e3:7.2f} mm, model {d * 1e3:7.2f} mm ({(d / m - 1) * 100:+.1f} %)")
+    print(f"rim element scale {res['spec'].element_scale['rim']:.6g} after {cal['iterations']} static solves; "
+          f"wrote {args.out}")
+    return 0
+
+
+def cmd_validate(args) -> int:
+    from engine.validate import CASES, run_validation
+
+    cases = args.cases or list(CASES)
+    bad = [c for c in cases if c not in CASES]
+    if bad:
+        raise BadInput(f"--cases {' '.join(bad)}: unknown case (expected some of {', '.join(CASES)})")
+    rec = run_validation(args.out, quick=args.quick, cases=cases, threads=args.threads)
+    for c in rec["checks"]:
+        mark = "pass" if c["pass"] else ("gap " if c["known_gap"] else "FAIL")
+        print(f"{mark}  {c['case']}: {c['quantity']}")
+    print(f"{rec['passed']} of {rec['total']} checks pass; report in {args.out / 'report.md'}")
+    return 0 if rec["passed"] == rec["total"] else 1
 
 
 def cmd_run(args) -> int:
@@ -141,14 +231,21 @@ def cmd_info(args) -> int:
 
 
 def cmd_bench(args) -> int:
-    from perf import bench_stress
+    if args.case == "stress":
+        from perf import bench_stress
 
-    bench_stress.main(threads=args.threads, precisions=args.precision, arch=args.arch, quick=args.quick,
-                      out_dir=args.out)
+        bench_stress.main(threads=args.threads, precisions=args.precision, arch=args.arch, quick=args.quick,
+                          out_dir=args.out)
+    else:
+        from perf import bench_tire
+
+        bench_tire.main(nms=args.nm, precisions=args.precision, steps=5000 if args.quick else 20000,
+                        out_dir=args.out, arch=args.arch)
     return 0
 
 
-COMMANDS = {"run": cmd_run, "plot": cmd_plot, "info": cmd_info, "bench": cmd_bench}
+COMMANDS = {"run": cmd_run, "plot": cmd_plot, "info": cmd_info, "bench": cmd_bench, "validate": cmd_validate,
+            "calibrate": cmd_calibrate}
 
 
 def main(argv=None) -> int:

@@ -216,8 +216,8 @@ class TireSpec(Strict):
     elements: Optional[Elements] = None
     element_scale: Dict[str, float] = Field(
         default_factory=lambda: {"rim": 1.0, "ring": 1.0},
-        description="per-element multipliers: 'rim' scales k1 k2 k7, 'bending' k3 (default: ring), "
-                    "'ring' k4 k5 k6 k8")
+        description="per-element multipliers: 'rim' scales k1 k2 (and k7 unless 'lateral' is given), "
+                    "'lateral' k7, 'bending' k3 (default: ring), 'ring' k4 k5 k6 k8")
     lug_count: int = Field(0, ge=0)
     lug_height_m: float = Field(0.0, ge=0.0)
     lug_width_m: float = Field(0.0, ge=0.0)

@@ -226,6 +226,8 @@ def run_wheel(sc: WheelScenario, source: str = "<scenario>", quiet: bool = True)
     for p, t_end in enumerate(res["pass_ends"]):
         rec = steady_means(res["timeseries"], t_end, window)
         rec["pass"] = p + 1
+        # new sinkage of this pass: below the rut the earlier passes left (multi-pass)
+        rec["pass_sinkage_m"] = rec.get("sinkage_m", 0.0) - (passes[-1]["rut_depth_m"] if passes else 0.0)
         passes.append(rec)
     summary = {"scenario": "wheel", "tire": sc.tire.name, "soil": sc.soil.name,
                "normal_law": sc.contact.normal_law, "terrain": sc.coupling.terrain,

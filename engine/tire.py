@@ -34,7 +34,8 @@ def element_values(spec: TireSpec) -> np.ndarray:
     e = spec.elements
     rim, ring = spec.element_scale.get("rim", 1.0), spec.element_scale.get("ring", 1.0)
     bend = spec.element_scale.get("bending", ring)
-    k = np.array([e.k1 * rim, e.k2 * rim, e.k3 * bend, e.k4 * ring, e.k5 * ring, e.k6 * ring, e.k7 * rim,
+    lateral = spec.element_scale.get("lateral", rim)
+    k = np.array([e.k1 * rim, e.k2 * rim, e.k3 * bend, e.k4 * ring, e.k5 * ring, e.k6 * ring, e.k7 * lateral,
                   e.k8 * ring])
     # Each damper takes its fraction of the spring it sits beside (kernel order c1..c7:
     # rim radial k1, rim circumferential k2, side-belt lateral k5, ring circumferential
@@ -183,6 +184,15 @@ class Tire:
         p[kt.PRM_GROUND_Z] = ground_z
         p[kt.PRM_SERVO_SPEED] = servo_speed
         self.prm[None] = p.astype(self.info.real_np)
+
+    def set_spec(self, spec: TireSpec) -> None:
+        """Change element values (same geometry and masses) without new fields or kernels."""
+        if (spec.model, spec.masses_per_plane, spec.unloaded_radius_m, spec.width_m, spec.tread_height_m) != (
+                self.spec.model, self.spec.masses_per_plane, self.spec.unloaded_radius_m, self.spec.width_m,
+                self.spec.tread_height_m):
+            raise ValueError("set_spec changes element values only; build a new Tire for a new geometry")
+        self.spec = spec
+        self.set_params()
 
     def place(self, height: float, x: float = 0.0, velocity=(0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0),
               orientation=None, y: float = 0.0) -> None:

@@ -117,8 +117,15 @@ def func_soil_force(n: ti.i32, p, v, Ec, Ey, Er, dt, soil: ti.template(), law: t
                     if rate > prm[C_GRAHN_V0]:
                         k *= ti.pow(rate / prm[C_GRAHN_V0], prm[C_GRAHN_A])
                 sigma = k * ti.pow(depth, prm[C_N])
-                if inside:
-                    soil.lowest[i, j] = ti.min(soil.lowest[i, j], p[2])
+                # the node bears on its whole width: every column under its footprint
+                # remembers the sinkage (not only the one under its centre line)
+                half = 0.5 * soil.node_area[n] / ti.max(soil.node_arc[n], 1e-12)
+                j_lo = ti.max(0, ti.cast(ti.floor((p[1] - half - prm[C_ORIGIN_Y]) / prm[C_DX] + 0.5), ti.i32))
+                j_hi = ti.min(ny - 1, ti.cast(ti.floor((p[1] + half - prm[C_ORIGIN_Y]) / prm[C_DX] - 0.5), ti.i32))
+                if 0 <= i < nx:
+                    for jj in range(j_lo, ti.max(j_lo, j_hi) + 1):
+                        if jj < ny:
+                            soil.lowest[i, jj] = ti.min(soil.lowest[i, jj], p[2])
             else:                                       # Wong's unloading / reloading line
                 k_u = prm[C_K0] + prm[C_AU] * z_u
                 if k_u > 0.0 and prm[C_PLASTIC] == 0.0:

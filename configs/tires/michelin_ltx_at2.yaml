@@ -27,4 +27,7 @@ elements:
   c_fraction: [0.03, 0.02, 0.01, 0.01, 0.05, 0.01, 0.01]
 # fitted by engine.calibrate.calibrate_tire to F = 215174 d - 192.64 N at 5128 and 11022 N:
 # model 24.94 / 51.06 mm against 24.73 / 52.12 mm measured (+0.8 %, -2.0 %)
-element_scale: {rim: 0.01240358594450403, ring: 0.1, bending: 10.0}
+# lateral (k7) is not determined by the vertical curve; at the rim scale the tire is so
+# soft sideways that its lateral force never levels off with slip angle (thesis Fig. 4-23
+# does); at the ring scale it saturates at the soil's shear limit beyond ~15 deg.
+element_scale: {rim: 0.01240358594450403, ring: 0.1, bending: 10.0, lateral: 0.1}
