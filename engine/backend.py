@@ -71,7 +71,7 @@ def cuda_available() -> bool:
 
 
 def init(arch: str = "cpu", threads: Optional[int] = None, precision: str = "f64",
-         debug: bool = False) -> BackendInfo:
+         debug: bool = False, profile: bool = False) -> BackendInfo:
     """Start (or restart) Taichi and derive the dtypes.
 
     Args:
@@ -79,6 +79,7 @@ def init(arch: str = "cpu", threads: Optional[int] = None, precision: str = "f64
         threads: CPU worker threads; ``None`` uses every core.
         precision: ``f32`` or ``f64``.
         debug: Taichi debug mode (bounds checks; slow).
+        profile: Taichi's kernel profiler (``ti.profiler.print_kernel_profiler_info()``).
 
     Returns:
         The :class:`BackendInfo` now in force.
@@ -105,7 +106,7 @@ def init(arch: str = "cpu", threads: Optional[int] = None, precision: str = "f64
         raise BackendError("arch=cuda requested but this Taichi build or machine has no CUDA device")
 
     real = ti.f64 if precision == "f64" else ti.f32
-    kwargs = dict(default_fp=real, default_ip=ti.i32, debug=debug)
+    kwargs = dict(default_fp=real, default_ip=ti.i32, debug=debug, kernel_profiler=profile)
     if "TI_LOG_LEVEL" not in os.environ:        # Taichi warns when both are given
         kwargs["log_level"] = os.environ.get("TERRATIRE_TI_LOG", "warn")
     if resolved == "cpu":

@@ -72,6 +72,12 @@ class Strict(BaseModel):
 PosFloat = Field(gt=0.0)
 
 
+def all_positive(values: List[float], message: str) -> List[float]:
+    if any(v <= 0.0 for v in values):
+        raise ValueError(message)
+    return values
+
+
 class CompressionLaw(Strict):
     """Larson/Gupta virgin compression line with an elastic recompression branch.
 
@@ -256,9 +262,7 @@ class PlatePart(Strict):
     @field_validator("sizes_m")
     @classmethod
     def _positive(cls, v):
-        if any(s <= 0.0 for s in v):
-            raise ValueError("every plate size must be > 0")
-        return v
+        return all_positive(v, "every plate size must be > 0")
 
 
 class PlateLoad(Strict):
@@ -305,9 +309,7 @@ class StaticLoadScenario(Strict):
     @field_validator("loads_n")
     @classmethod
     def _loads_positive(cls, v):
-        if any(f <= 0.0 for f in v):
-            raise ValueError("every load must be > 0")
-        return v
+        return all_positive(v, "every load must be > 0")
 
     @model_validator(mode="after")
     def _measured_matches(self):

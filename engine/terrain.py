@@ -124,6 +124,10 @@ class Terrain:
             else:
                 self.nu_groups.append((k, k + 1, float(nu)))
 
+        # how far (m) a load's stress reaches sideways at the deepest cell: the columns the
+        # stress and compaction kernels visit
+        self.reach = min((nx + ny) * self.dx,            # the whole grid (cutoff off)
+                         max(ks.cutoff_factor(nu, stress.cutoff) for _, _, nu in self.nu_groups) * self.depth_total)
         f3 = lambda: ti.field(float, (nx, ny, nz))  # noqa: E731
         self.rho, self.rho_p, self.mass = f3(), f3(), f3()
         self.sigma, self.sigma_prev, self.sigma_peak = f3(), f3(), f3()
@@ -137,6 +141,7 @@ class Terrain:
         self.load_coef = ti.Vector.field(3, float, self.max_loads)
         self.load_count = ti.field(ti.i32, ())
         self.bbox = ti.Vector.field(4, float, ())
+        self.region = ti.Vector.field(4, ti.i32, 3)   # columns in reach: now, last update, the one before
         self.stress_cap = ti.field(float, ())   # Pa; 0 = no cap (see kernel_stress_grid)
         self.totals = ti.Vector.field(4, float, ())
 
@@ -166,6 +171,7 @@ class Terrain:
         self.load_count[None] = 0
         self.stress_cap[None] = 0.0
         self.totals[None] = [0.0, 0.0, 0.0, 0.0]
+        self.region.fill(0)
         kc.kernel_reset_depths(self.mass, self.rho, self.depth, self.surface, self.base_z)
 
     def set_loads(self, xy: np.ndarray, force: np.ndarray) -> None:
@@ -188,17 +194,26 @@ class Terrain:
         """sigma of every cell from the current loads (influence-bounded gather)."""
         backend.require_generation(self.generation, "Terrain")
         ks.kernel_load_bbox(self.load_xy, self.load_count, self.bbox)
+        ks.kernel_update_region(self.bbox, self.load_count, self.reach, self.origin[0], self.origin[1], self.dx,
+                                self.shape[0], self.shape[1], self.region)
         for k0, k1, nu in self.nu_groups:
             ks.kernel_load_coefficients(self.load_force, self.load_count, nu, self.load_coef)
             ks.kernel_stress_grid(nu, ks.nu_quarters(nu), ks.cutoff_factor(nu, self.stress.cutoff),
                                   self.origin[0], self.origin[1], self.dx, k0, k1, self.depth,
                                   self.load_xy, self.load_coef, self.load_count, self.bbox, self.stress_cap,
-                                  self.sigma)
+                                  self.region, self.sigma)
+
+    def set_stress(self, sigma: np.ndarray) -> None:
+        """Impose ``sigma`` (nx, ny, nz, Pa) from the host, for every cell (no loads)."""
+        self.sigma.from_numpy(np.ascontiguousarray(np.broadcast_to(sigma, self.shape), dtype=self.info.real_np))
+        whole = np.array([[0, self.shape[0], 0, self.shape[1]]] * 3, dtype=np.int32)
+        self.region.from_numpy(whole)
 
     def compact(self, dt: float) -> None:
-        """Advance the density law by dt under the current ``sigma``."""
+        """Advance the density law by dt under the current ``sigma`` (over the loads' reach,
+        see kernels.compaction.kernel_compact; :meth:`set_stress` opens the whole grid)."""
         kc.kernel_compact(self.rho_ks, self.c_index, self.cs_index, self.sigma_k, self.sigma_s, self.tau,
-                          self.cell_area, self.base_z, float(dt), self.sigma, self.mass,
+                          self.cell_area, self.base_z, float(dt), self.sigma, self.mass, self.region,
                           self.rho, self.rho_p, self.sigma_prev, self.sigma_peak, self.energy,
                           self.energy_plastic, self.power, self.depth, self.surface, self.totals)
 

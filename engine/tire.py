@@ -20,7 +20,7 @@ import numpy as np
 import taichi as ti
 
 from engine import backend
-from engine.config import Elements, GroundContact, TireSpec  # noqa: F401  (re-exported)
+from engine.config import GroundContact, TireSpec  # noqa: F401  (re-exported for callers)
 from kernels import tire_dynamics as kt
 
 G = 9.80665

@@ -37,6 +37,8 @@ on unloading than it was on loading, so a full load-unload cycle leaves a residu
 """
 import taichi as ti
 
+from kernels import subsoil_stress as ss
+
 LOG10_E = 0.4342944819032518
 
 
@@ -65,7 +67,7 @@ def kernel_compact(
     # Grid:
     cell_area: float, base_z: float, dt: float,
     # Cell state in:
-    sigma_in: ti.template(), mass_in: ti.template(),
+    sigma_in: ti.template(), mass_in: ti.template(), region_in: ti.template(),
     # Cell state in/out:
     rho_io: ti.template(), rho_p_io: ti.template(), sigma_prev_io: ti.template(),
     sigma_peak_io: ti.template(), energy_io: ti.template(), energy_plastic_io: ti.template(),
@@ -73,7 +75,11 @@ def kernel_compact(
     power_out: ti.template(), depth_out: ti.template(), surface_out: ti.template(),
     totals_out: ti.template(),
 ):
-    """Advance every cell by dt under ``sigma_in`` and rebuild heights, depths, surface.
+    """Advance the cells by dt under ``sigma_in`` and rebuild heights, depths, surface.
+
+    Only the columns of the union of ``region_in[0..2]`` (the loads' reach now and at the
+    two updates before, see kernels.subsoil_stress.kernel_update_region) are visited:
+    every other column has had zero stress for two updates and nothing left to change.
 
     ``totals_out[None]`` holds (energy of this update, energy total, plastic total,
     power total) over the grid; the totals are running sums of the updates' increments
@@ -82,7 +88,8 @@ def kernel_compact(
     nz = rho_io.shape[2]
     before = totals_out[None]
     totals_out[None] = ti.Vector([0.0, before[1], before[2], 0.0])
-    for i, j in surface_out:
+    u = ss.func_union(ss.func_union(region_in[0], region_in[1]), region_in[2])
+    for i, j in ti.ndrange((u[0], u[1]), (u[2], u[3])):
         # a column with no stress now and none at the last update has nothing to do: its
         # density sits on the (relaxed) elastic line at zero stress, rho = rho_p
         active = False

@@ -130,6 +130,46 @@ def kernel_load_bbox(
 
 
 @ti.kernel
+def kernel_update_region(
+    bbox_in: ti.template(), count_in: ti.template(), reach: float, origin_x: float, origin_y: float,
+    spacing: float, nx: ti.i32, ny: ti.i32, region_io: ti.template(),
+):
+    """Columns the loads can reach: region[0] now, region[1] and region[2] the two before.
+
+    ``reach`` = (largest cutoff factor) x (deepest cell depth), m.  A region is
+    (i0, i1, j0, j1), half-open; empty without loads.  Stress is evaluated on the union of
+    now and before (so cells that leave the reach are set back to zero once), compaction
+    on the union of all three (so they are compacted under zero stress once more and
+    their power returns to zero).
+    """
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        region_io[2] = region_io[1]
+        region_io[1] = region_io[0]
+        r = ti.Vector([0, 0, 0, 0])
+        if count_in[None] > 0:
+            bb = bbox_in[None]
+            r[0] = ti.max(0, ti.cast(ti.floor((bb[0] - reach - origin_x) / spacing - 0.5), ti.i32))
+            r[1] = ti.min(nx, ti.cast(ti.floor((bb[1] + reach - origin_x) / spacing - 0.5), ti.i32) + 2)
+            r[2] = ti.max(0, ti.cast(ti.floor((bb[2] - reach - origin_y) / spacing - 0.5), ti.i32))
+            r[3] = ti.min(ny, ti.cast(ti.floor((bb[3] + reach - origin_y) / spacing - 0.5), ti.i32) + 2)
+            r[1] = ti.max(r[1], r[0])
+            r[3] = ti.max(r[3], r[2])
+        region_io[0] = r
+
+
+@ti.func
+def func_union(a, b):
+    """Bounding union of two half-open regions (an empty one adds nothing)."""
+    out = a
+    if a[1] <= a[0] or a[3] <= a[2]:
+        out = b
+    elif b[1] > b[0] and b[3] > b[2]:
+        out = ti.Vector([ti.min(a[0], b[0]), ti.max(a[1], b[1]), ti.min(a[2], b[2]), ti.max(a[3], b[3])])
+    return out
+
+
+@ti.kernel
 def kernel_stress_grid(
     # Model:
     nu: float, q: ti.template(), cutoff_f: float,
@@ -138,12 +178,14 @@ def kernel_stress_grid(
     depth_in: ti.template(),
     # Loads in:
     load_xy_in: ti.template(), load_coef_in: ti.template(), count_in: ti.template(), bbox_in: ti.template(),
-    cap_in: ti.template(),
+    cap_in: ti.template(), region_in: ti.template(),
     # Out:
     sigma_out: ti.template(),
 ):
-    """sigma_z of every cell with layer index in [k_begin, k_end), cut off by influence.
+    """sigma_z of the cells with layer index in [k_begin, k_end), cut off by influence.
 
+    Only the columns of region_in[0] (the loads' reach now) and region_in[1] (at the last
+    update: set back to zero) are visited; every other cell already holds zero.
     ``depth_in[i, j, k]`` is the depth of the cell centre below its column's surface.
     Column (i, j) has its centre at ``origin + (i + 1/2, j + 1/2) * spacing``.
     ``cap_in[None] > 0`` caps the compressive stress at that value (seed 004 caps it at
@@ -153,7 +195,8 @@ def kernel_stress_grid(
     bb = bbox_in[None]
     cap = cap_in[None]
     n_loads = count_in[None]
-    for i, j, k in ti.ndrange(sigma_out.shape[0], sigma_out.shape[1], (k_begin, k_end)):
+    u = func_union(region_in[0], region_in[1])
+    for i, j, k in ti.ndrange((u[0], u[1]), (u[2], u[3]), (k_begin, k_end)):
         x = origin_x + (i + 0.5) * spacing
         y = origin_y + (j + 0.5) * spacing
         z = depth_in[i, j, k]

@@ -13,11 +13,11 @@ ratio is measured in one run on one noisy machine.
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import platform
 import time
 from pathlib import Path
+
+from perf.common import write_results
 
 import numpy as np
 
@@ -128,14 +128,7 @@ def main(threads=(1, 2), precisions=("f32", "f64"), arch="cpu", quick=False, out
         print(f"{r['grid']:9s} {r['precision']:4s} {r['nu']:4.1f} {r['threads']:3d} {r['pairs_per_s']:10.3e} "
               f"{r['pairs_per_s_per_thread']:10.3e} {r['numpy_pairs_per_s']:9.2e} {r['speedup_vs_numpy']:7.1f} "
               f"{eff:>5s} {r['max_rel_diff_vs_numpy']:8.1e}")
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    rec = {"benchmark": "stress", "machine": {"platform": platform.platform(), "processor": platform.processor(),
-                                              "cpu_count": __import__("os").cpu_count()}, "rows": rows}
-    path = out_dir / "bench_stress.json"
-    path.write_text(json.dumps(rec, indent=2))
-    print(f"wrote {path}")
-    return rec
+    return write_results(out_dir, "stress", rows)
 
 
 if __name__ == "__main__":

@@ -11,11 +11,11 @@ real-time cost it implies (us per sub-step / dt = wall/sim of the tire alone).
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import platform
 import time
 from pathlib import Path
+
+from perf.common import write_results
 
 
 def time_case(nm: int, precision: str, contact: bool, steps: int, threads: int = 1, arch: str = "cpu"):
@@ -68,14 +68,7 @@ def main(nms=(72, 100, 200), precisions=("f32", "f64"), steps=20000, out_dir=Pat
         print(f"{r['nm']:4d} {r['nodes']:5d} {r['precision']:4s} {'soil' if r['contact'] else 'none':7s} "
               f"{r['us_per_substep']:10.2f} {r['stable_dt_s']:10.3e} {r['run_dt_s']:9.2e} "
               f"{r['tire_wall_per_sim']:8.2f} {r['nodes_in_contact']:10d}")
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    rec = {"benchmark": "tire", "machine": {"platform": platform.platform(), "processor": platform.processor(),
-                                            "cpu_count": __import__("os").cpu_count()}, "rows": rows}
-    path = out_dir / "bench_tire.json"
-    path.write_text(json.dumps(rec, indent=2))
-    print(f"wrote {path}")
-    return rec
+    return write_results(out_dir, "tire", rows)
 
 
 if __name__ == "__main__":

@@ -34,8 +34,7 @@ def el(s):
 
 
 def apply(t: Terrain, sigma, dt=0.01):
-    arr = np.broadcast_to(np.asarray(sigma, dtype=np.float64), t.shape).astype(t.info.real_np)
-    t.sigma.from_numpy(np.ascontiguousarray(arr))
+    t.set_stress(np.asarray(sigma, dtype=np.float64))
     t.compact(dt)
     return t.rho.to_numpy()
 

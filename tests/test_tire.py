@@ -1,5 +1,4 @@
 """The 3-layer lumped-mass tire and the rigid wheel on rigid ground."""
-import math
 
 import numpy as np
 import pytest

@@ -1,0 +1,23 @@
+"""What every benchmark shares: the machine record and the JSON result file."""
+from __future__ import annotations
+
+import json
+import os
+import platform
+from pathlib import Path
+from typing import Dict, List
+
+
+def machine() -> Dict:
+    return {"platform": platform.platform(), "processor": platform.processor(), "cpu_count": os.cpu_count()}
+
+
+def write_results(out_dir, name: str, rows: List[Dict], extra: Dict = None) -> Dict:
+    """Write ``<out_dir>/bench_<name>.json`` (benchmark, machine, rows) and say where."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    rec = {"benchmark": name, "machine": machine(), "rows": rows, **(extra or {})}
+    path = out_dir / f"bench_{name}.json"
+    path.write_text(json.dumps(rec, indent=2))
+    print(f"wrote {path}")
+    return rec
