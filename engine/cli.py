@@ -19,7 +19,8 @@ EXAMPLES = {
   terratire run configs/scenarios/plate_load.yaml --set load.peak_pressures_pa=[50e3,100e3] \\
       --set terrain.spacing_m=0.02 --set soil.layers.0.froehlich_nu=4""",
     "plot": """examples:
-  terratire plot runs/plate""",
+  terratire plot runs/plate
+  terratire plot runs/rolling --vtk       # also soil.vti, tire_NNNN.vtp and tire.pvd for ParaView""",
     "info": """examples:
   terratire info
   terratire info --json""",
@@ -27,6 +28,11 @@ EXAMPLES = {
   terratire bench stress --threads 1 2 --precision f32 f64
   terratire bench stress --quick --out perf/results
   terratire bench tire --nm 72 100 200 --precision f32 f64""",
+    "sweep": """examples:
+  terratire sweep configs/scenarios/multipass_rigid.yaml --vary drivers.slip_ratio=0,0.1,0.2,0.4 \
+      --set passes=1 --out runs/sweep_slip
+  terratire sweep configs/scenarios/rolling_ltx.yaml --vary drivers.slip_ratio=0,0.1,0.3 \
+      --vary drivers.vertical_load_n=2000,4000 --set coupling.terrain=false --jobs 2""",
     "validate": """examples:
   terratire validate --out runs/validate
   terratire validate --quick --cases bekker_closed_form multipass""",
@@ -71,6 +77,7 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Redraw every figure of a finished run from its files.",
                        epilog=EXAMPLES["plot"], formatter_class=fmt)
     p.add_argument("run_dir", type=Path)
+    p.add_argument("--vtk", action="store_true", help="also write soil.vti and the tire frames (.vtp, .pvd)")
 
     p = sub.add_parser("info", help="versions, backends, threads, GPU",
                        description="Print terratire and Taichi versions, the backends available, "
@@ -88,6 +95,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--arch", choices=["cpu", "cuda"], default="cpu")
     p.add_argument("--quick", action="store_true", help="smaller problems and fewer repeats")
     p.add_argument("--out", type=Path, default=Path("perf/results"))
+
+    p = sub.add_parser("sweep", help="run a scenario over a grid of parameter values",
+                       description="Run a scenario once per combination of the --vary lists; each point gets its "
+                                   "own run directory, and sweep.csv and sweep_curves.png collect the headline "
+                                   "numbers (drawbar pull, torque, sinkage, ...).",
+                       epilog=EXAMPLES["sweep"], formatter_class=fmt)
+    p.add_argument("scenario", type=Path)
+    p.add_argument("--vary", action="append", required=True, metavar="dotted.key=v1,v2,...",
+                   help="values of one config key (repeatable: the sweep is the product)")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="dotted.key=value",
+                   help="fixed overrides for every point")
+    p.add_argument("--jobs", type=int, default=1, help="points run in parallel (worker processes)")
+    p.add_argument("--threads", type=int, help="CPU threads per point")
+    p.add_argument("--out", type=Path, default=Path("runs/sweep"))
 
     p = sub.add_parser("validate", help="run the validation cases and write report.md",
                        description="Run the validation cases (Bekker closed form, slip and slip-angle sweeps, "
@@ -157,6 +178,20 @@ def cmd_calibrate(args) -> int:
     return 0
 
 
+def cmd_sweep(args) -> int:
+    from engine.sweep import HEADLINES, parse_vary, run_sweep
+
+    if args.jobs < 1:
+        raise BadInput(f"--jobs {args.jobs}: expected an integer >= 1")
+    res = run_sweep(args.scenario, parse_vary(args.vary), args.out, args.overrides, jobs=args.jobs,
+                    threads=args.threads)
+    print("  ".join(f"{k:>14s}" for k in res["keys"] + list(HEADLINES[:3])))
+    for values, s in zip(res["points"], res["summaries"]):
+        print("  ".join(f"{v!s:>14s}" for v in values) + "  " + "  ".join(f"{s[h]:14.4g}" for h in HEADLINES[:3]))
+    print(f"sweep.csv and sweep_curves.png in {res['dir']}")
+    return 0
+
+
 def cmd_validate(args) -> int:
     from engine.validate import CASES, run_validation
 
@@ -185,7 +220,7 @@ def cmd_run(args) -> int:
 def summary_screen(res) -> str:
     """The one-screen summary printed after a run."""
     s, m = res["summary"], res["meta"]
-    lines = [f"terratire {m['scenario']} on {s.get('soil', '?')}: done",
+    lines = [f"terratire {m['scenario']} on {s.get('soil', 'rigid ground')}: done",
              f"  sim time {m['sim_time_s']:.3g} s, wall {m['wall_time_s']:.3g} s, "
              f"wall/sim {m['real_time_factor']:.3g} ({m['arch']}, {m['threads']} threads, {m['precision']})"]
     if m["scenario"] == "plate_load":
@@ -196,6 +231,24 @@ def summary_screen(res) -> str:
         if fit:
             lines.append(f"  Bekker fit: n {fit['n']:.3f}, k_c {fit['k_c'] / 1e3:.4g} kN/m^(n+1), "
                          f"k_phi {fit['k_phi'] / 1e3:.5g} kN/m^(n+2) (R^2 {fit['r2_loglog']:.4f})")
+    if m["scenario"] == "wheel":
+        w = s.get("window_s") or [0.0, 0.0]
+        lines.append(f"  {s['tire']}, {s['normal_law']} contact; steady means over t = {w[0]:.2f}..{w[1]:.2f} s:")
+        lines.append(f"  drawbar pull {s['drawbar_pull_n']:.1f} N, driving torque {s['torque_nm']:.1f} N m, "
+                     f"Fz {s['fz_n']:.0f} N, Fy {s['fy_n']:.1f} N")
+        lines.append(f"  sinkage {s['sinkage_m'] * 1e3:.1f} mm, rut {s['rut_depth_m'] * 1e3:.1f} mm, "
+                     f"slip {s['slip_ratio']:.3f}, slip angle {s['slip_angle_deg']:.1f} deg, "
+                     f"soil energy {s['soil_energy_j']:.3g} J")
+        if len(s.get("passes", [])) > 1:
+            lines.append("  per pass: " + "; ".join(f"{p['pass']}: DP {p['drawbar_pull_n']:.0f} N, new sinkage "
+                                                   f"{p['pass_sinkage_m'] * 1e3:.1f} mm" for p in s["passes"]))
+        lines.append(f"  tire dt {s['tire_dt_s']:.3g} s (limit {s['tire_dt_limit_s']:.3g} s), terrain every "
+                     f"{s['terrain_dt_s'] * 1e3:.2f} ms")
+    if m["scenario"] == "static_load":
+        for r in s["loads"]:
+            lines.append(f"  {r['load_n']:.0f} N: deflection {r['deflection_m'] * 1e3:.2f} mm, contact length "
+                         f"{r['contact_length_m'] * 1e3:.0f} mm")
+        lines.append(f"  vertical stiffness {s['vertical_stiffness_n_m'] / 1e3:.1f} kN/m")
     lines.append(f"  files in {res['run_dir']}: {', '.join(sorted(set(res['files'])))}")
     return "\n".join(lines)
 
@@ -207,6 +260,11 @@ def cmd_plot(args) -> int:
         raise BadInput(f"{args.run_dir}: not a run directory (expected summary.json, config.yaml, fields.npz)")
     for name in replot(args.run_dir):
         print(args.run_dir / name)
+    if args.vtk:
+        from engine.vtk_export import export_run
+
+        for path in export_run(args.run_dir):
+            print(path)
     return 0
 
 
@@ -245,7 +303,7 @@ def cmd_bench(args) -> int:
 
 
 COMMANDS = {"run": cmd_run, "plot": cmd_plot, "info": cmd_info, "bench": cmd_bench, "validate": cmd_validate,
-            "calibrate": cmd_calibrate}
+            "calibrate": cmd_calibrate, "sweep": cmd_sweep}
 
 
 def main(argv=None) -> int:

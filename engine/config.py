@@ -407,6 +407,7 @@ class WheelScenario(Strict):
     snapshot_times_s: List[float] = Field(default_factory=list, description="contact-pressure snapshots")
     terrain_state: Optional[str] = Field(None, description="fields.npz of an earlier run to start from")
     figures: bool = True
+    vtk: bool = Field(True, description="write soil.vti and tire_NNNN.vtp + tire.pvd for ParaView")
 
     @model_validator(mode="before")
     @classmethod
@@ -437,6 +438,10 @@ def _resolve_named(data: Dict[str, Any], key: str, folder: str, source: Path) ->
     ref = data.get(key)
     if not isinstance(ref, str):
         return
+    adams = {"tire": (".tir",), "soil": (".rdf", ".tir")}.get(key, ())
+    if ref.lower().endswith(adams):
+        data[key] = _from_adams(key, ref, source, folder)
+        return
     candidates = [Path(ref), source.parent / ref, CONFIG_ROOT / folder / f"{ref}.yaml"]
     for c in candidates:
         if c.suffix in (".yaml", ".yml") and c.is_file():
@@ -444,6 +449,23 @@ def _resolve_named(data: Dict[str, Any], key: str, folder: str, source: Path) ->
             return
     names = sorted(p.stem for p in (CONFIG_ROOT / folder).glob("*.yaml"))
     raise ConfigError(f"{source}: {key}: unknown {key} {ref!r} (expected one of {', '.join(names)} or a YAML path)")
+
+
+def _from_adams(key: str, ref: str, source: Path, folder: str) -> Dict[str, Any]:
+    """An Adams .tir (tire) or road file (soil) named where a YAML is expected."""
+    import sys
+
+    from engine import tir
+
+    path = next((p for p in (Path(ref), source.parent / ref, CONFIG_ROOT / folder / ref) if p.is_file()), Path(ref))
+    mapping, unused = tir.tire_from_tir(path) if key == "tire" else tir.soil_from_road(path)
+    if unused:
+        print(f"terratire: note: {path}: not used by terratire: {', '.join(unused)}", file=sys.stderr)
+        if key == "tire":
+            mapping["calibration"]["unsupported_keys"] = unused
+        else:
+            mapping["sources"].append("not used: " + ", ".join(unused))
+    return mapping
 
 
 def apply_overrides(data: Dict[str, Any], overrides: List[str], source: Path) -> None:

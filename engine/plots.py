@@ -270,4 +270,48 @@ def plot_wheel_run(run_dir: Path, summary: Dict, columns: Sequence[str], timeser
         save(figure_sections(fields, f"{what}: section along the track (y = 0) after the run"), "section_x.png")
         save(figure_sections(fields, f"{what}: section across the track (grid centre)", axis="y"),
              "section_y.png")
+        if "precompression_stress" in fields:
+            save(figure_risk(fields, 0.35, what), "map_compaction_risk.png")
     plt.close("all")
+
+
+# --------------------------------------------------------------------------- compaction risk
+RISK_BOUNDS = (0.5, 1.1)          # Terranimo: below 0.5, 0.5..1.1, above 1.1 x sigma_pc
+RISK_LABELS = ("low (< 0.5 sigma_pc)", "moderate (0.5-1.1 sigma_pc)", "high (> 1.1 sigma_pc)")
+
+
+def risk_ratio(fields: Dict[str, np.ndarray]) -> np.ndarray:
+    """Peak vertical stress over the layer's precompression stress, per cell."""
+    return fields["sigma_z_max"] / fields["precompression_stress"][None, None, :]
+
+
+def figure_risk(fields: Dict[str, np.ndarray], depth_m: float, title: str):
+    """Terranimo compaction-risk classes: plan view at ``depth_m`` and a section along the track."""
+    from matplotlib.colors import BoundaryNorm, ListedColormap
+
+    ratio = risk_ratio(fields)
+    cls = np.digitize(ratio, RISK_BOUNDS).astype(float)
+    cmap = ListedColormap(["#4caf50", "#ffc107", "#e53935"])
+    norm = BoundaryNorm([-0.5, 0.5, 1.5, 2.5], cmap.N)
+    ox, oy, _ = fields["grid_origin"]
+    dx, _, h0 = fields["grid_spacing"]
+    nx, ny, nz = ratio.shape
+    x = ox + (np.arange(nx) + 0.5) * dx
+    y = oy + (np.arange(ny) + 0.5) * dx
+    k = int(np.clip(round(depth_m / h0 - 0.5), 0, nz - 1))
+    fig, axes = plt.subplots(2, 1, figsize=(9, 7), constrained_layout=True)
+    im = axes[0].pcolormesh(x, y, cls[:, :, k].T, cmap=cmap, norm=norm, shading="nearest")
+    axes[0].set_aspect("equal")
+    axes[0].set_xlabel("x [m]")
+    axes[0].set_ylabel("y [m]")
+    axes[0].set_title(f"{title}: compaction risk at {(k + 0.5) * h0:.2f} m depth")
+    depth = (np.arange(nz) + 0.5) * h0
+    axes[1].pcolormesh(x, depth, cls[:, ny // 2, :].T, cmap=cmap, norm=norm, shading="nearest")
+    axes[1].invert_yaxis()
+    axes[1].set_xlabel("x [m]")
+    axes[1].set_ylabel("depth [m]")
+    axes[1].set_title("through depth, section along the track (y = grid centre)")
+    bar = fig.colorbar(im, ax=axes, ticks=[0, 1, 2], shrink=0.8)
+    bar.ax.set_yticklabels(RISK_LABELS, fontsize=8)
+    bar.set_label("peak sigma_z / precompression stress (Terranimo classes)")
+    return fig

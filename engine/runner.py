@@ -84,6 +84,10 @@ def run_scenario(path, overrides: Optional[List[str]] = None, out: Optional[Path
     run_dir.write_json("meta.json", meta)
     if sc.figures:
         plot_run(run_dir, sc.kind, summary, res["timeseries"], res["fields"], res.get("snapshots"))
+    if sc.kind == "wheel" and sc.vtk:
+        from engine.vtk_export import export_run
+
+        run_dir.written += [p.name for p in export_run(run_dir.path)]
     return {"run_dir": run_dir.path, "summary": summary, "meta": meta, "files": run_dir.written}
 
 

@@ -20,7 +20,7 @@ import numpy as np
 import taichi as ti
 
 from engine import backend
-from engine.config import Soil, StressOptions, TerrainGrid, layer_of_depths
+from engine.config import Soil, StressOptions, TerrainGrid, layer_of_depths, precompression_stress
 from kernels import compaction as kc
 from kernels import subsoil_stress as ks
 
@@ -268,6 +268,8 @@ class Terrain:
             "surface_height": self.surface.to_numpy().astype(np.float64),
             "cell_depth": self.depth.to_numpy().astype(np.float64),
             "mass_per_area": self.mass.to_numpy().astype(np.float64),
+            "precompression_stress": np.array([precompression_stress(self.soil.layers[n])
+                                               for n in self.layer_index]),
             "grid_origin": np.array([self.origin[0], self.origin[1], self.base_z]),
             "grid_spacing": np.array([self.dx, self.dx, self.h0]),
         }

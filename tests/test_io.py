@@ -1,0 +1,133 @@
+"""Adams .tir / road import, ParaView export, plots and the summary screen."""
+import math
+
+import numpy as np
+import pytest
+
+from engine.cli import main as cli
+from engine.config import ConfigError, Soil, TireSpec, validate
+from engine.tir import soil_from_road, tire_from_tir
+
+
+def test_seed_001_tir_imports_in_si(repo):
+    tire, unused = tire_from_tir(repo / "configs/tires/adams_soft_soil_example.tir")
+    spec = validate(TireSpec, tire, "adams_soft_soil_example.tir")
+    assert spec.unloaded_radius_m == pytest.approx(0.3099)
+    assert spec.width_m == pytest.approx(0.235)
+    target = spec.calibration["target"]
+    assert target["vertical_stiffness_n_m"] == pytest.approx(310e3)
+    pts = target["load_deflection_points"]
+    assert pts[0] == pytest.approx([212.0, 0.001]) and pts[-1] == pytest.approx([8100.0, 0.030])
+    assert "[PARAMETER] VERTICAL_DAMPING (line 39)" in unused and "[PARAMETER] BREFF (line 41)" in unused
+
+
+def test_seed_001_road_soil_imports_in_si(repo):
+    soil, unused = soil_from_road(repo / "configs/soils/adams_soft_soil_road.rdf")
+    soil = validate(Soil, soil, "adams_soft_soil_road.rdf")
+    assert soil.bekker.n == 1.0
+    assert soil.bekker.k_c == pytest.approx(1.37e-3 * 1e6)            # N/mm^2 -> N/m^2
+    assert soil.bekker.k_phi == pytest.approx(8.14e-4 * 1e9)          # N/mm^3 -> N/m^3
+    assert soil.shear.cohesion_pa == pytest.approx(800.0)
+    assert soil.shear.friction_angle_deg == pytest.approx(37.2)
+    assert soil.shear.janosi_kx_m == pytest.approx(0.043) and soil.shear.janosi_ky_m == pytest.approx(0.020)
+    assert any("SOIL_STIFFNESS" in u for u in unused) and any("SOIL_DEFORM_MOD_KX1" in u for u in unused)
+
+
+@pytest.mark.parametrize("edit,needle", [
+    (lambda s: s.replace("'SOFT-SOIL'", "'PAC2002'"), "PROPERTY_FILE_FORMAT"),
+    (lambda s: s.replace("UNLOADED_RADIUS = 309.9", "UNLOADED_RADIUS = 3o9.9"), "line 32"),
+    (lambda s: s.replace("[DIMENSION]", "[DIMENSIONS]"), "[DIMENSION]"),
+    (lambda s: s.replace("2.0 428.0", "2.0 4x8.0"), "DEFLECTION_LOAD_CURVE"),
+])
+def test_bad_tir_files_are_one_line_errors(repo, tmp_path, capsys, edit, needle):
+    src = (repo / "configs/tires/adams_soft_soil_example.tir").read_text()
+    bad = tmp_path / "bad.tir"
+    bad.write_text(edit(src))
+    with pytest.raises(ConfigError) as err:
+        tire_from_tir(bad)
+    assert needle in str(err.value) and "bad.tir" in str(err.value)
+    rc = cli(["run", str(repo / "configs/scenarios/rolling_ltx.yaml"), "--set", f"tire={bad}",
+              "--out", str(tmp_path / "never")])
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(lines) == 1 and "bad.tir" in lines[0]
+    assert not (tmp_path / "never").exists()
+
+
+def test_wheel_run_writes_paraview_files_and_figures(repo, tmp_path, capsys):
+    vtk = pytest.importorskip("vtk")
+    out = tmp_path / "roll"
+    rc = cli(["run", str(repo / "configs/scenarios/rolling_ltx.yaml"), "--out", str(out), "--quiet",
+              "--set", "tire=rigid_1372x305", "--set", "phases.0.duration_s=0.2", "--set", "phases.1.duration_s=0.4",
+              "--set", "snapshot_times_s=[0.3,0.6]", "--set", "terrain.length_m=2.0", "--set", "terrain.width_m=0.6",
+              "--set", "terrain.origin_m=[-0.6,-0.3]", "--set", "terrain.cells_per_column=10"])
+    assert rc == 0
+    reader = vtk.vtkXMLImageDataReader()
+    reader.SetFileName(str(out / "soil.vti"))
+    reader.Update()
+    img = reader.GetOutput()
+    assert img.GetDimensions() == (101, 31, 11)                         # points = cells + 1
+    names = {img.GetCellData().GetArrayName(i) for i in range(img.GetCellData().GetNumberOfArrays())}
+    assert {"density", "density_change", "sigma_z_max", "energy", "energy_plastic", "power"} <= names
+    with np.load(out / "fields.npz") as f:
+        dens = f["density"]
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    back = vtk_to_numpy(img.GetCellData().GetArray("density")).reshape(dens.shape[::-1]).T[:, :, ::-1]
+    assert np.allclose(back, dens)
+    poly = vtk.vtkXMLPolyDataReader()
+    poly.SetFileName(str(out / "tire_0001.vtp"))
+    poly.Update()
+    assert poly.GetOutput().GetNumberOfPoints() == 5 * 180
+    assert poly.GetOutput().GetPointData().GetArray("pressure") is not None
+    assert "tire_0001.vtp" in (out / "tire.pvd").read_text()
+    for png in ("time_histories.png", "contact_patch.png", "map_rut_depth.png", "map_compaction_risk.png",
+                "section_x.png", "map_energy.png"):
+        assert (out / png).stat().st_size > 10_000
+    # the plot command redraws them from the files
+    (out / "map_rut_depth.png").unlink()
+    assert cli(["plot", str(out), "--vtk"]) == 0
+    assert (out / "map_rut_depth.png").stat().st_size > 10_000
+
+
+def test_summary_screen_names_the_headline_numbers(repo, tmp_path, capsys):
+    rc = cli(["run", str(repo / "configs/scenarios/bekker_rigid_wheel.yaml"), "--out", str(tmp_path / "b"),
+              "--set", "phases.1.duration_s=0.3", "--set", "figures=false", "--set", "vtk=false"])
+    screen = capsys.readouterr().out
+    assert rc == 0
+    for needle in ("drawbar pull", "sinkage", "tire dt", "files in"):
+        assert needle in screen
+
+
+def test_risk_classes_follow_terranimo_bounds():
+    from engine.plots import RISK_BOUNDS, risk_ratio
+
+    f = {"sigma_z_max": np.array([[[10e3, 30e3, 60e3]]]), "precompression_stress": np.array([50e3, 50e3, 50e3])}
+    classes = np.digitize(risk_ratio(f), RISK_BOUNDS)
+    assert classes.ravel().tolist() == [0, 1, 2]
+    assert math.isclose(RISK_BOUNDS[0], 0.5) and math.isclose(RISK_BOUNDS[1], 1.1)
+
+
+def test_every_subcommand_runs_and_has_help(repo, tmp_path, capsys):
+    import json
+
+    for cmd in ("run", "plot", "info", "bench", "validate", "calibrate", "sweep"):
+        with pytest.raises(SystemExit) as ex:
+            cli([cmd, "--help"])
+        assert ex.value.code == 0
+        assert "examples:" in capsys.readouterr().out
+    assert cli(["info", "--json"]) == 0
+    assert "taichi" in json.loads(capsys.readouterr().out)
+    assert cli(["bench", "tire", "--nm", "24", "--precision", "f64", "--quick", "--out", str(tmp_path)]) == 0
+    assert json.loads((tmp_path / "bench_tire.json").read_text())["rows"][0]["us_per_substep"] > 0
+    assert cli(["validate", "--quick", "--cases", "bekker_closed_form", "--out", str(tmp_path / "val")]) == 0
+    assert "| pass |" in (tmp_path / "val" / "report.md").read_text()
+    rc = cli(["sweep", str(repo / "configs/scenarios/multipass_rigid.yaml"), "--vary", "drivers.slip_ratio=0,0.2",
+              "--set", "passes=1", "--set", "coupling.terrain=false", "--set", "phases.1.duration_s=0.4",
+              "--set", "steady_window_s=0.2", "--set", "vtk=false", "--out", str(tmp_path / "sweep")])
+    assert rc == 0
+    table = np.loadtxt(tmp_path / "sweep" / "sweep.csv", delimiter=",", skiprows=1)
+    assert table.shape == (2, 1 + 7) and table[1, 1] > table[0, 1]      # more slip, more pull
+    assert (tmp_path / "sweep" / "sweep_curves.png").stat().st_size > 10_000
+    assert cli(["plot", str(tmp_path / "no_such_run")]) == 2
+    assert cli(["sweep", str(repo / "configs/scenarios/multipass_rigid.yaml"), "--vary", "drivers.slipratio=0,1",
+                "--out", str(tmp_path / "bad")]) == 2
