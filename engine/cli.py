@@ -27,7 +27,10 @@ EXAMPLES = {
     "bench": """examples:
   terratire bench stress --threads 1 2 --precision f32 f64
   terratire bench stress --quick --out perf/results
-  terratire bench tire --nm 72 100 200 --precision f32 f64""",
+  terratire bench tire --nm 72 100 200 --precision f32 f64
+  terratire bench compaction --threads 1 2
+  terratire bench rolling --threads 1 2 --seconds 2
+  terratire bench all --quick              # every case, then perf/results/scaling.png""",
     "sweep": """examples:
   terratire sweep configs/scenarios/multipass_rigid.yaml --vary drivers.slip_ratio=0,0.1,0.2,0.4 \
       --set passes=1 --out runs/sweep_slip
@@ -88,7 +91,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("bench", help="benchmarks (tables + JSON); see perf/",
                        description="Benchmarks from perf/: print a table and write JSON.",
                        epilog=EXAMPLES["bench"], formatter_class=fmt)
-    p.add_argument("case", choices=["stress", "tire"], help="which benchmark")
+    p.add_argument("case", choices=["stress", "tire", "compaction", "rolling", "all"], help="which benchmark")
+    p.add_argument("--seconds", type=float, default=2.0, help="rolling: simulated seconds timed")
     p.add_argument("--nm", type=int, nargs="+", default=[72, 100, 200], help="tire: masses per plane")
     p.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     p.add_argument("--precision", nargs="+", choices=["f32", "f64"], default=["f32", "f64"])
@@ -289,16 +293,25 @@ def cmd_info(args) -> int:
 
 
 def cmd_bench(args) -> int:
-    if args.case == "stress":
-        from perf import bench_stress
+    from perf import bench_compaction, bench_rolling, bench_stress, bench_tire, scaling_plot
 
-        bench_stress.main(threads=args.threads, precisions=args.precision, arch=args.arch, quick=args.quick,
-                          out_dir=args.out)
-    else:
-        from perf import bench_tire
-
-        bench_tire.main(nms=args.nm, precisions=args.precision, steps=5000 if args.quick else 20000,
-                        out_dir=args.out, arch=args.arch)
+    cases = ["stress", "compaction", "tire", "rolling"] if args.case == "all" else [args.case]
+    for case in cases:
+        if case == "stress":
+            bench_stress.main(threads=args.threads, precisions=args.precision, arch=args.arch, quick=args.quick,
+                              out_dir=args.out)
+        elif case == "compaction":
+            bench_compaction.main(threads=args.threads, precisions=args.precision, arch=args.arch, quick=args.quick,
+                                  out_dir=args.out)
+        elif case == "tire":
+            bench_tire.main(nms=args.nm, precisions=args.precision, steps=5000 if args.quick else 20000,
+                            out_dir=args.out, arch=args.arch)
+        else:
+            bench_rolling.main(threads=args.threads, precisions=[p for p in args.precision if p == "f32"] or
+                               args.precision, arch=args.arch, seconds=0.5 if args.quick else args.seconds,
+                               out_dir=args.out)
+    if len(args.threads) > 1:
+        scaling_plot.main(args.out)
     return 0
 
 

@@ -136,6 +136,8 @@ class Terrain:
         per_k = lambda: ti.field(float, nz)  # noqa: E731
         self.rho_ks, self.c_index, self.cs_index = per_k(), per_k(), per_k()
         self.sigma_k, self.sigma_s, self.tau = per_k(), per_k(), per_k()
+        self.decay = per_k()
+        self._decay_dt = None
         self.load_xy = ti.Vector.field(2, float, self.max_loads)
         self.load_force = ti.Vector.field(3, float, self.max_loads)
         self.load_coef = ti.Vector.field(3, float, self.max_loads)
@@ -212,7 +214,12 @@ class Terrain:
     def compact(self, dt: float) -> None:
         """Advance the density law by dt under the current ``sigma`` (over the loads' reach,
         see kernels.compaction.kernel_compact; :meth:`set_stress` opens the whole grid)."""
-        kc.kernel_compact(self.rho_ks, self.c_index, self.cs_index, self.sigma_k, self.sigma_s, self.tau,
+        if dt != self._decay_dt:             # exp(-dt / tau) per layer, once per distinct dt
+            tau = self.tau.to_numpy().astype(np.float64)
+            self.decay.from_numpy(np.where(tau > 0, np.exp(-float(dt) / np.maximum(tau, 1e-300)), 0.0)
+                                  .astype(self.info.real_np))
+            self._decay_dt = dt
+        kc.kernel_compact(self.rho_ks, self.c_index, self.cs_index, self.sigma_k, self.sigma_s, self.decay,
                           self.cell_area, self.base_z, float(dt), self.sigma, self.mass, self.region,
                           self.rho, self.rho_p, self.sigma_prev, self.sigma_peak, self.energy,
                           self.energy_plastic, self.power, self.depth, self.surface, self.totals)

@@ -126,9 +126,15 @@ def units(doc: Dict) -> Dict[str, float]:
     return out
 
 
+USED_TABLES = {"DEFLECTION_LOAD_CURVE"}
+
+
 def unsupported_keys(doc: Dict) -> List[str]:
     out = []
     for name, sec in doc["sections"].items():
+        if name in TABLE_SECTIONS and name not in USED_TABLES:
+            out.append(f"[{name}] table of {len(sec['rows'])} rows (line {sec['line']}; terratire's tread is flat "
+                       "across its width)" if name == "SHAPE" else f"[{name}] table (line {sec['line']})")
         if name == "MDI_HEADER" or name in TABLE_SECTIONS:
             continue
         known = READ_KEYS.get(name)

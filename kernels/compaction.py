@@ -63,7 +63,7 @@ def func_virgin(sigma, rho_ks, c_index, sigma_k):
 def kernel_compact(
     # Model, per layer index k:
     rho_ks_in: ti.template(), c_index_in: ti.template(), cs_index_in: ti.template(),
-    sigma_k_in: ti.template(), sigma_s_in: ti.template(), tau_in: ti.template(),
+    sigma_k_in: ti.template(), sigma_s_in: ti.template(), decay_in: ti.template(),
     # Grid:
     cell_area: float, base_z: float, dt: float,
     # Cell state in:
@@ -108,12 +108,18 @@ def kernel_compact(
             s_old = sigma_prev_io[i, j, k]
             m = mass_in[i, j, k]
             rho_old = rho_io[i, j, k]
+            if s_new == 0.0 and s_old == 0.0:
+                # quiet cell (e.g. shallow, beyond its depth's reach): rho = rho_p, nothing
+                # changes but its depth below the compressing cells above
+                power_out[i, j, k] = 0.0
+                h0 = m / rho_old
+                depth_out[i, j, k] = col_height + 0.5 * h0
+                col_height += h0
+                continue
             rp_old = rho_p_io[i, j, k]
             el = func_elastic(s_new, cs_index_in[k], sigma_s_in[k])
             target = ti.max(rp_old, func_virgin(s_new, rho_ks_in[k], c_index_in[k], sigma_k_in[k]) - el)
-            decay = 0.0
-            if tau_in[k] > 0.0:
-                decay = ti.exp(-dt / tau_in[k])
+            decay = decay_in[k]                  # exp(-dt / tau) of the layer, 0 for tau = 0
             rp_new = target - (target - rp_old) * decay
             rho_new = rp_new + el
             dh = m / rho_old - m / rho_new                      # compression positive

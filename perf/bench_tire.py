@@ -76,6 +76,7 @@ if __name__ == "__main__":
     ap.add_argument("--nm", type=int, nargs="+", default=[72, 100, 200])
     ap.add_argument("--precision", nargs="+", default=["f32", "f64"])
     ap.add_argument("--steps", type=int, default=20000)
+    ap.add_argument("--arch", default="cpu")
     ap.add_argument("--out", type=Path, default=Path("perf/results"))
     a = ap.parse_args()
-    main(a.nm, a.precision, a.steps, a.out)
+    main(a.nm, a.precision, a.steps, a.out, a.arch)

@@ -19,6 +19,7 @@ def test_seed_001_tir_imports_in_si(repo):
     pts = target["load_deflection_points"]
     assert pts[0] == pytest.approx([212.0, 0.001]) and pts[-1] == pytest.approx([8100.0, 0.030])
     assert "[PARAMETER] VERTICAL_DAMPING (line 39)" in unused and "[PARAMETER] BREFF (line 41)" in unused
+    assert any(u.startswith("[SHAPE] table of 10 rows") for u in unused)
 
 
 def test_seed_001_road_soil_imports_in_si(repo):
@@ -80,9 +81,16 @@ def test_wheel_run_writes_paraview_files_and_figures(repo, tmp_path, capsys):
     assert poly.GetOutput().GetNumberOfPoints() == 5 * 180
     assert poly.GetOutput().GetPointData().GetArray("pressure") is not None
     assert "tire_0001.vtp" in (out / "tire.pvd").read_text()
+    import matplotlib.image as mpimg
+
+    expected = {"time_histories.png": (990, 880), "contact_patch.png": (495, 715), "map_compaction_risk.png": (770, 990)}
     for png in ("time_histories.png", "contact_patch.png", "map_rut_depth.png", "map_compaction_risk.png",
-                "section_x.png", "map_energy.png"):
+                "section_x.png", "section_y.png", "map_energy.png", "map_density_increase.png"):
         assert (out / png).stat().st_size > 10_000
+        h, w = mpimg.imread(out / png).shape[:2]
+        if png in expected:                      # figsize x dpi 110
+            assert (h, w) == expected[png]
+        assert h > 200 and w > 400
     # the plot command redraws them from the files
     (out / "map_rut_depth.png").unlink()
     assert cli(["plot", str(out), "--vtk"]) == 0

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# GPU check, prepared for a lent CUDA machine (one short run, < 5 minutes):
+#   1. the correctness tests that exercise the kernels, on arch=cuda (no CPU fallback);
+#   2. the benchmarks on arch=cuda, f32 and f64, then one table of the headline numbers.
+# Usage (repository root):  bash perf/gpu_check.sh [OUT_DIR]
+set -uo pipefail
+cd "$(dirname "$0")/.."
+OUT="${1:-${OUT:-perf/results/gpu}}"
+mkdir -p "$OUT"
+export TI_LOG_LEVEL=error
+python -m pip install -q -e ".[test]" >/dev/null 2>&1 || pip install -q -e ".[test]"
+terratire info | tee "$OUT/info.txt"
+echo "== tests on CUDA"
+timeout 150 python -m pytest -q --backend cuda tests/test_stress.py tests/test_compaction.py tests/test_tire.py \
+    -k "not calibrated" 2>&1 | tail -5 | tee "$OUT/tests.txt"
+echo "== benchmarks on CUDA"
+timeout 60 python -m perf.bench_stress --arch cuda --threads 1 --precision f32 f64 --out "$OUT" > "$OUT/stress.txt" 2>&1
+timeout 40 python -m perf.bench_compaction --arch cuda --threads 1 --precision f32 f64 --quick --out "$OUT" \
+    > "$OUT/compaction.txt" 2>&1
+timeout 40 python -m perf.bench_tire --arch cuda --nm 100 --precision f32 --steps 2000 --out "$OUT" > "$OUT/tire.txt" 2>&1
+timeout 60 python -m perf.bench_rolling --arch cuda --threads 1 --seconds 0.5 --out "$OUT" > "$OUT/rolling.txt" 2>&1
+python - "$OUT" <<'PY'
+import json, sys
+from pathlib import Path
+out = Path(sys.argv[1])
+print(f"{'case':44s} {'value':>12s} unit")
+def row(name, value, unit):
+    print(f"{name:44s} {value:12.4g} {unit}")
+p = out / "bench_stress.json"
+if p.is_file():
+    for r in json.loads(p.read_text())["rows"]:
+        row(f"stress {r['grid']} {r['precision']} nu {r['nu']:g}", r["pairs_per_s"], "pairs/s")
+p = out / "bench_compaction.json"
+if p.is_file():
+    for r in json.loads(p.read_text())["rows"]:
+        row(f"compaction {r['scaling']} {r['grid']} {r['precision']}", r["cells_per_s"], "cells/s")
+p = out / "bench_rolling.json"
+if p.is_file():
+    for r in json.loads(p.read_text())["rows"]:
+        row(f"reference rolling run {r['precision']} (cuda)", r["wall_per_sim"], "wall/sim")
+PY
