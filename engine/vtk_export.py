@@ -98,15 +98,32 @@ def write_tire_frames(folder: Path, snapshots: Dict[str, np.ndarray], stem: str 
 
 
 def export_run(run_dir: Path) -> List[Path]:
-    """``soil.vti`` and the tire frames of a finished run directory."""
+    """``soil.vti`` and the tire frames of a finished run directory.
+
+    The files are written into a temporary folder inside the run directory and renamed
+    into place only when all of them are complete, so an interrupted export never leaves
+    a half-written file or clobbers a good one.
+    """
+    import os
+    import shutil
+    import tempfile
+
     run_dir = Path(run_dir)
     with np.load(run_dir / "fields.npz") as f:
         fields = {k: f[k] for k in f.files}
-    out = []
-    if "density" in fields:
-        out.append(write_soil_vti(run_dir / "soil.vti", fields))
-    snap = run_dir / "contact_snapshots.npz"
-    if snap.is_file():
-        with np.load(snap) as f:
-            out += write_tire_frames(run_dir, {k: f[k] for k in f.files})
-    return out
+    tmp = Path(tempfile.mkdtemp(dir=run_dir, prefix=".vtk-"))
+    try:
+        made = []
+        if "density" in fields:
+            made.append(write_soil_vti(tmp / "soil.vti", fields))
+        snap = run_dir / "contact_snapshots.npz"
+        if snap.is_file():
+            with np.load(snap) as f:
+                made += write_tire_frames(tmp, {k: f[k] for k in f.files})
+        out = []
+        for p in made:
+            os.replace(p, run_dir / p.name)
+            out.append(run_dir / p.name)
+        return out
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)

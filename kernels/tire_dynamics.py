@@ -13,6 +13,8 @@ Elements (thesis Table 3-1; scalar measures s with force -(k s + c ds/dt) ds/dp)
     in-plane      radial difference k3, circumferential difference k4 c4   s = d_m(a+1) - d_m(a)
     side-belt     lateral k5 c3, radial k6 c5, circumferential k8 c6       s = d_m(belt) - d_m(side)
 
+(each damper beside its own spring: engine.tire.element_values).
+
 Every element is the gradient of a potential (or a Rayleigh dissipation function) of the
 relative positions (velocities), so the rim receives exactly the reaction: force
 ``-sum f`` and torque ``-sum (p - X) x f``; momentum is conserved and an undamped tire
@@ -100,45 +102,48 @@ def func_deformations(nm: ti.i32, X, V, W, R, pos, vel, u, ec, er, d_out, dd_out
 
 
 @ti.func
-def func_element_forces(nm: ti.i32, R, prm, ec, er, d, dd, f_out, with_local_dampers: ti.template()):
-    """Accumulate element forces on every node into f_out (world frame).
+def func_element_forces(nm: ti.i32, R, prm, ec, er, d, dd, f_out, with_energy: ti.template()):
+    """Element forces on every node into f_out (world frame); returns the elastic energy
+    (``with_energy``, static; 0 otherwise, so the stepper does not pay for it).
 
-    ``with_local_dampers`` False leaves out the rim-sidewall and sidewall-belt dampers,
-    which the stepper integrates implicitly (func_implicit_local_damping); the ring's
-    circumferential damper c4 is always included.
+    The springs k1..k8 and the ring's circumferential damper c4; the rim-sidewall and
+    sidewall-belt dampers are integrated by the stepper (func_implicit_local_damping).
+    One enumeration of the elements serves the forces and the energy, so the two can
+    never disagree about which elements exist.
     """
+    pe = 0.0
     for n in range(3 * nm):
         f_out[n] = ti.Vector([0.0, 0.0, 0.0])
-    # rim - sidewall springs (planes 0 and 1): radial k1 c1, circumferential k2 c2, lateral k7 c7
+    # rim - sidewall springs (planes 0 and 1): radial k1, circumferential k2, lateral k7
     for n in range(2 * nm):
         Ec, Ey, Er = func_axes(R, ec[n], er[n])
         f_out[n] += -(prm[PRM_K + 0] * d[n][2]) * Er - (prm[PRM_K + 1] * d[n][0]) * Ec - (prm[PRM_K + 6] * d[n][1]) * Ey
-        if ti.static(with_local_dampers):
-            f_out[n] += -prm[PRM_C + 0] * dd[n][2] * Er - prm[PRM_C + 1] * dd[n][0] * Ec - prm[PRM_C + 6] * dd[n][1] * Ey
+        if ti.static(with_energy):
+            pe += 0.5 * (prm[PRM_K + 0] * d[n][2] ** 2 + prm[PRM_K + 1] * d[n][0] ** 2 + prm[PRM_K + 6] * d[n][1] ** 2)
     # in-plane neighbours: radial difference k3, circumferential difference k4 c4
     for n in range(3 * nm):
         plane = n // nm
         m = plane * nm + (n % nm + 1) % nm
         Ec_n, _, Er_n = func_axes(R, ec[n], er[n])
         Ec_m, _, Er_m = func_axes(R, ec[m], er[m])
-        sr = prm[PRM_K + 2] * (d[m][2] - d[n][2])
-        sc = prm[PRM_K + 3] * (d[m][0] - d[n][0]) + prm[PRM_C + 3] * (dd[m][0] - dd[n][0])
+        dr, dc = d[m][2] - d[n][2], d[m][0] - d[n][0]
+        sr = prm[PRM_K + 2] * dr
+        sc = prm[PRM_K + 3] * dc + prm[PRM_C + 3] * (dd[m][0] - dd[n][0])
         f_out[n] += sr * Er_n + sc * Ec_n
         f_out[m] += -sr * Er_m - sc * Ec_m
-    # sidewall - belt at the same angle: lateral k5 c3, radial k6 c5, circumferential k8 c6
+        if ti.static(with_energy):
+            pe += 0.5 * (prm[PRM_K + 2] * dr * dr + prm[PRM_K + 3] * dc * dc)
+    # sidewall - belt at the same angle: lateral k5, radial k6, circumferential k8
     for n in range(2 * nm):
         b = 2 * nm + n % nm
         Ec, Ey, Er = func_axes(R, ec[n], er[n])
-        sy = prm[PRM_K + 4] * (d[b][1] - d[n][1])
-        sr = prm[PRM_K + 5] * (d[b][2] - d[n][2])
-        sc = prm[PRM_K + 7] * (d[b][0] - d[n][0])
-        if ti.static(with_local_dampers):
-            sy += prm[PRM_C + 2] * (dd[b][1] - dd[n][1])
-            sr += prm[PRM_C + 4] * (dd[b][2] - dd[n][2])
-            sc += prm[PRM_C + 5] * (dd[b][0] - dd[n][0])
-        g = sy * Ey + sr * Er + sc * Ec
+        dy, dr, dc = d[b][1] - d[n][1], d[b][2] - d[n][2], d[b][0] - d[n][0]
+        g = prm[PRM_K + 4] * dy * Ey + prm[PRM_K + 5] * dr * Er + prm[PRM_K + 7] * dc * Ec
         f_out[n] += g
         f_out[b] += -g
+        if ti.static(with_energy):
+            pe += 0.5 * (prm[PRM_K + 4] * dy * dy + prm[PRM_K + 5] * dr * dr + prm[PRM_K + 7] * dc * dc)
+    return pe
 
 
 @ti.func
@@ -334,7 +339,7 @@ def kernel_tire_energy(
             func_deformations(nm, Xs, Vs, Ws, Rs, pos, vel, u, ec, er, d, dd)
             for n in range(3 * nm):      # the kick uses the conservative (spring) forces only
                 dd[n] = ti.Vector([0.0, 0.0, 0.0])
-            func_element_forces(nm, Rs, p, ec, er, d, dd, f_elem, False)
+            pe = func_element_forces(nm, Rs, p, ec, er, d, dd, f_elem, True)
         for n in range(3 * nm):
             fc = ti.Vector([0.0, 0.0, 0.0])
             if ti.static(ground == GROUND_RIGID):
@@ -353,15 +358,6 @@ def kernel_tire_energy(
         Vh = Vs + half_dt * F / rim_mass
         Wh = Ws + half_dt * (Iw.inverse() @ T)
         ke += 0.5 * rim_mass * Vh.dot(Vh) + 0.5 * Wh.dot(Iw @ Wh)
-        if ti.static(not rigid):
-            for n in range(2 * nm):
-                pe += 0.5 * (p[PRM_K + 0] * d[n][2] ** 2 + p[PRM_K + 1] * d[n][0] ** 2 + p[PRM_K + 6] * d[n][1] ** 2)
-                b = 2 * nm + n % nm
-                pe += 0.5 * (p[PRM_K + 4] * (d[b][1] - d[n][1]) ** 2 + p[PRM_K + 5] * (d[b][2] - d[n][2]) ** 2
-                             + p[PRM_K + 7] * (d[b][0] - d[n][0]) ** 2)
-            for n in range(3 * nm):
-                m = (n // nm) * nm + (n % nm + 1) % nm
-                pe += 0.5 * (p[PRM_K + 2] * (d[m][2] - d[n][2]) ** 2 + p[PRM_K + 3] * (d[m][0] - d[n][0]) ** 2)
         if ti.static(ground == GROUND_RIGID):
             for n in range(3 * nm):
                 pen = p[PRM_GROUND_Z] - pos[n][2]
