@@ -201,6 +201,7 @@ class Terrain:
         for k0, k1, nu in self.nu_groups:
             ks.kernel_load_coefficients(self.load_force, self.load_count, nu, self.load_coef)
             ks.kernel_stress_grid(nu, ks.nu_quarters(nu), ks.cutoff_factor(nu, self.stress.cutoff),
+                                  ks.depth_lanes(k1 - k0),
                                   self.origin[0], self.origin[1], self.dx, k0, k1, self.depth,
                                   self.load_xy, self.load_coef, self.load_count, self.bbox, self.stress_cap,
                                   self.region, self.sigma)

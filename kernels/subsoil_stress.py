@@ -169,10 +169,17 @@ def func_union(a, b):
     return out
 
 
+def depth_lanes(n_cells: int) -> int:
+    """Cells of one column summed together as a vector (the loads' x-y work is shared):
+    the width in 4..12 that wastes the fewest lanes on a group of ``n_cells``, widest on
+    a tie (a 10-cell group: 10; 14: 7; 20: 10; 24: 12)."""
+    return min(range(12, 3, -1), key=lambda w: (-(-n_cells // w) * w - n_cells, -w)) if n_cells > 4 else n_cells
+
+
 @ti.kernel
 def kernel_stress_grid(
     # Model:
-    nu: float, q: ti.template(), cutoff_f: float,
+    nu: float, q: ti.template(), cutoff_f: float, lanes: ti.template(),
     # Grid:
     origin_x: float, origin_y: float, spacing: float, k_begin: ti.i32, k_end: ti.i32,
     depth_in: ti.template(),
@@ -184,8 +191,13 @@ def kernel_stress_grid(
 ):
     """sigma_z of the cells with layer index in [k_begin, k_end), cut off by influence.
 
-    Only the columns of region_in[0] (the loads' reach now) and region_in[1] (at the last
-    update: set back to zero) are visited; every other cell already holds zero.
+    Parallel over the columns of region_in[0] (the loads' reach now) and region_in[1]
+    (at the last update: set back to zero); every other cell already holds zero.  Each
+    column sums ``lanes`` cells at a time as one vector (static, see depth_lanes), so
+    the horizontal part of every load-cell pair is computed once per column block and
+    the depth lanes vectorise.  A
+    block is skipped when the column lies beyond the reach of its deepest cell; cells of
+    a computed block that are beyond their own reach get their (small) true value.
     ``depth_in[i, j, k]`` is the depth of the cell centre below its column's surface.
     Column (i, j) has its centre at ``origin + (i + 1/2, j + 1/2) * spacing``.
     ``cap_in[None] > 0`` caps the compressive stress at that value (seed 004 caps it at
@@ -196,15 +208,19 @@ def kernel_stress_grid(
     cap = cap_in[None]
     n_loads = count_in[None]
     u = func_union(region_in[0], region_in[1])
-    for i, j, k in ti.ndrange((u[0], u[1]), (u[2], u[3]), (k_begin, k_end)):
+    n_blocks = (k_end - k_begin + lanes - 1) // lanes
+    for i, j, blk in ti.ndrange((u[0], u[1]), (u[2], u[3]), n_blocks):
         x = origin_x + (i + 0.5) * spacing
         y = origin_y + (j + 0.5) * spacing
-        z = depth_in[i, j, k]
         ox = ti.max(0.0, ti.max(bb[0] - x, x - bb[1]))
         oy = ti.max(0.0, ti.max(bb[2] - y, y - bb[3]))
+        k0 = k_begin + blk * lanes
+        z = ti.Vector([depth_in[i, j, ti.min(k0 + l, k_end - 1)] for l in ti.static(range(lanes))])
         s = z * 0.0
-        if n_loads > 0 and ox * ox + oy * oy <= (cutoff_f * z) ** 2:
+        if n_loads > 0 and ox * ox + oy * oy <= (cutoff_f * z.max()) ** 2:
             s = func_sum_loads(x, y, z, nu, q, load_xy_in, load_coef_in, n_loads)
             if cap > 0.0:
                 s = ti.min(s, cap)
-        sigma_out[i, j, k] = s
+        for l in ti.static(range(lanes)):
+            if k0 + l < k_end:
+                sigma_out[i, j, k0 + l] = s[l]

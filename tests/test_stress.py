@@ -117,7 +117,7 @@ def _grid_terrain(cutoff, nu=4.0):
 
     soil = load_soil("dry_sand").model_copy(deep=True)
     soil = soil.model_validate({**soil.model_dump(), "layers": [{**soil.layers[0].model_dump(), "froehlich_nu": nu}]})
-    grid = TerrainGrid(length_m=1.6, width_m=1.2, spacing_m=0.04, depth_m=0.6, cells_per_column=12)
+    grid = TerrainGrid(length_m=4.4, width_m=1.2, spacing_m=0.04, depth_m=0.6, cells_per_column=12)
     return Terrain(grid, soil, StressOptions(cutoff=cutoff))
 
 
