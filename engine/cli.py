@@ -336,6 +336,9 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("terratire: interrupted", file=sys.stderr)
         return 1
+    except RuntimeError as exc:           # a run that failed (diverged, backend fault): exit 1
+        print(f"terratire: run failed: {exc}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":  # pragma: no cover

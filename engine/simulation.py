@@ -76,8 +76,6 @@ class WheelRun:
         self.steps = tire_time_step(sc, source)
         self.tire = Tire(sc.tire, ground=None)
         self.terrain = Terrain(sc.terrain, sc.soil, sc.stress, max_loads=max(8192, self.tire.pos.shape[0]))
-        if sc.terrain_state:
-            self.terrain_state_file = Path(sc.terrain_state)
         feedback = sc.coupling.terrain and sc.coupling.terrain_feedback
         self.contact = SoilContact(sc.tire, self.tire.pos.shape[0], sc.soil, sc.contact, sc.terrain,
                                    surface=self.terrain.surface if feedback else None)
@@ -238,8 +236,8 @@ def run_wheel(sc: WheelScenario, source: str = "<scenario>", quiet: bool = True)
                "stage_time_s": res["stage_s"],
                "slip_definition": "SAE: (omega R_e - V_x) / max(omega R_e, V_x), R_e = "
                                   f"{rolling_radius(sc.phases[-1].drivers, sc.tire):.4f} m"}
-    if not math.isfinite(float(np.nan_to_num(summary.get("sinkage_m", 0.0), nan=np.inf))):
-        raise RuntimeError("the run diverged (non-finite sinkage); reduce tire_dt_s")
+    if not math.isfinite(summary.get("sinkage_m", 0.0)) or not math.isfinite(summary.get("fz_n", 0.0)):
+        raise RuntimeError("the run diverged (non-finite sinkage or force); reduce tire_dt_s")
     return {"timeseries": res["timeseries"], "fields": sim.fields(), "snapshots": sim.snapshots,
             "summary": summary, "sim_time_s": res["sim_time_s"], "wall_time_s": res["wall_time_s"],
             "n_steps": int(round(res["sim_time_s"] / sim.steps["dt"])), "sim": sim}

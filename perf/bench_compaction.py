@@ -9,14 +9,13 @@ over 1..N threads; weak scaling: the grid grows with the threads.
 """
 from __future__ import annotations
 
-import argparse
 import math
 import time
 from pathlib import Path
 
 import numpy as np
 
-from perf.common import write_results
+from perf.common import print_table, standard_parser, write_results
 
 GRIDS = {"100x100x20": (100, 100, 20), "200x200x20": (200, 200, 20)}
 
@@ -70,20 +69,12 @@ def main(threads=(1, 2), precisions=("f32", "f64"), arch="cpu", quick=False, out
         r["speedup"] = ratio
         r["parallel_efficiency"] = ratio / (r["threads"] / base["threads"])
     header = f"{'scaling':7s} {'grid':12s} {'prec':4s} {'thr':>3s} {'ms/update':>9s} {'cells/s':>10s} {'speedup':>7s} {'eff':>5s}"
-    print(header)
-    print("-" * len(header))
-    for r in rows:
-        print(f"{r['scaling']:7s} {r['grid']:12s} {r['precision']:4s} {r['threads']:3d} {r['seconds'] * 1e3:9.3f} "
-              f"{r['cells_per_s']:10.3e} {r['speedup']:7.2f} {r['parallel_efficiency']:5.2f}")
+    print_table(header, [f"{r['scaling']:7s} {r['grid']:12s} {r['precision']:4s} {r['threads']:3d} "
+                         f"{r['seconds'] * 1e3:9.3f} {r['cells_per_s']:10.3e} {r['speedup']:7.2f} "
+                         f"{r['parallel_efficiency']:5.2f}" for r in rows])
     return write_results(out_dir, "compaction", rows)
 
 
 if __name__ == "__main__":
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
-    ap.add_argument("--precision", nargs="+", default=["f32", "f64"])
-    ap.add_argument("--arch", default="cpu")
-    ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--out", type=Path, default=Path("perf/results"))
-    a = ap.parse_args()
+    a = standard_parser(__doc__).parse_args()
     main(a.threads, a.precision, a.arch, a.quick, a.out)

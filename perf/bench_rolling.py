@@ -12,7 +12,7 @@ import argparse
 import time
 from pathlib import Path
 
-from perf.common import write_results
+from perf.common import print_table, write_results
 
 SCENARIO = Path(__file__).resolve().parent.parent / "configs" / "scenarios" / "rolling_ltx.yaml"
 
@@ -49,11 +49,8 @@ def main(threads=(1, 2), precisions=("f32",), arch="cpu", seconds=2.0, out_dir=P
     rows = [time_rolling(th, p, arch, seconds) for p in precisions for th in threads]
     stages = list(rows[0]["stage_wall_per_sim"])
     header = f"{'prec':4s} {'thr':>3s} {'wall/sim':>8s} " + " ".join(f"{s[:12]:>12s}" for s in stages)
-    print(header)
-    print("-" * len(header))
-    for r in rows:
-        print(f"{r['precision']:4s} {r['threads']:3d} {r['wall_per_sim']:8.2f} "
-              + " ".join(f"{r['stage_wall_per_sim'][s]:12.3f}" for s in stages))
+    print_table(header, [f"{r['precision']:4s} {r['threads']:3d} {r['wall_per_sim']:8.2f} "
+                         + " ".join(f"{r['stage_wall_per_sim'][s]:12.3f}" for s in stages) for r in rows])
     return write_results(out_dir, "rolling", rows, {"scenario": str(SCENARIO.name)})
 
 

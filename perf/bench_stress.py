@@ -12,12 +12,11 @@ ratio is measured in one run on one noisy machine.
 """
 from __future__ import annotations
 
-import argparse
 import math
 import time
 from pathlib import Path
 
-from perf.common import write_results
+from perf.common import print_table, standard_parser, write_results
 
 import numpy as np
 
@@ -121,22 +120,16 @@ def main(threads=(1, 2), precisions=("f32", "f64"), arch="cpu", quick=False, out
         r["parallel_efficiency"] = (r["pairs_per_s"] / base["pairs_per_s"] / r["threads"]) if base else None
     header = f"{'grid':9s} {'prec':4s} {'nu':>4s} {'thr':>3s} {'pairs/s':>10s} {'per thread':>10s} " \
              f"{'numpy':>9s} {'xNumPy':>7s} {'eff':>5s} {'rel.diff':>8s}"
-    print(header)
-    print("-" * len(header))
+    lines = []
     for r in rows:
         eff = f"{r['parallel_efficiency']:.2f}" if r["parallel_efficiency"] is not None else "  -"
-        print(f"{r['grid']:9s} {r['precision']:4s} {r['nu']:4.1f} {r['threads']:3d} {r['pairs_per_s']:10.3e} "
-              f"{r['pairs_per_s_per_thread']:10.3e} {r['numpy_pairs_per_s']:9.2e} {r['speedup_vs_numpy']:7.1f} "
-              f"{eff:>5s} {r['max_rel_diff_vs_numpy']:8.1e}")
+        lines.append(f"{r['grid']:9s} {r['precision']:4s} {r['nu']:4.1f} {r['threads']:3d} {r['pairs_per_s']:10.3e} "
+                     f"{r['pairs_per_s_per_thread']:10.3e} {r['numpy_pairs_per_s']:9.2e} "
+                     f"{r['speedup_vs_numpy']:7.1f} {eff:>5s} {r['max_rel_diff_vs_numpy']:8.1e}")
+    print_table(header, lines)
     return write_results(out_dir, "stress", rows)
 
 
 if __name__ == "__main__":
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
-    ap.add_argument("--precision", nargs="+", default=["f32", "f64"])
-    ap.add_argument("--arch", default="cpu")
-    ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--out", type=Path, default=Path("perf/results"))
-    a = ap.parse_args()
+    a = standard_parser(__doc__).parse_args()
     main(a.threads, a.precision, a.arch, a.quick, a.out)

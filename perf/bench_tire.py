@@ -15,7 +15,7 @@ import math
 import time
 from pathlib import Path
 
-from perf.common import write_results
+from perf.common import print_table, write_results
 
 
 def time_case(nm: int, precision: str, contact: bool, steps: int, threads: int = 1, arch: str = "cpu"):
@@ -62,12 +62,9 @@ def main(nms=(72, 100, 200), precisions=("f32", "f64"), steps=20000, out_dir=Pat
                 rows.append(time_case(nm, precision, contact, steps, arch=arch))
     header = f"{'Nm':>4s} {'nodes':>5s} {'prec':4s} {'contact':7s} {'us/substep':>10s} {'stable dt':>10s} " \
              f"{'run dt':>9s} {'wall/sim':>8s} {'in contact':>10s}"
-    print(header)
-    print("-" * len(header))
-    for r in rows:
-        print(f"{r['nm']:4d} {r['nodes']:5d} {r['precision']:4s} {'soil' if r['contact'] else 'none':7s} "
-              f"{r['us_per_substep']:10.2f} {r['stable_dt_s']:10.3e} {r['run_dt_s']:9.2e} "
-              f"{r['tire_wall_per_sim']:8.2f} {r['nodes_in_contact']:10d}")
+    print_table(header, [f"{r['nm']:4d} {r['nodes']:5d} {r['precision']:4s} {'soil' if r['contact'] else 'none':7s} "
+                         f"{r['us_per_substep']:10.2f} {r['stable_dt_s']:10.3e} {r['run_dt_s']:9.2e} "
+                         f"{r['tire_wall_per_sim']:8.2f} {r['nodes_in_contact']:10d}" for r in rows])
     return write_results(out_dir, "tire", rows)
 
 

@@ -21,3 +21,23 @@ def write_results(out_dir, name: str, rows: List[Dict], extra: Dict = None) -> D
     path.write_text(json.dumps(rec, indent=2))
     print(f"wrote {path}")
     return rec
+
+
+def print_table(header: str, lines: List[str]) -> None:
+    print(header)
+    print("-" * len(header))
+    for line in lines:
+        print(line)
+
+
+def standard_parser(doc: str):
+    """The flags the grid benchmarks share: --threads, --precision, --arch, --quick, --out."""
+    import argparse
+
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--precision", nargs="+", default=["f32", "f64"])
+    ap.add_argument("--arch", default="cpu")
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--out", type=Path, default=Path("perf/results"))
+    return ap
