@@ -130,6 +130,7 @@ class Terrain:
                          max(ks.cutoff_factor(nu, stress.cutoff) for _, _, nu in self.nu_groups) * self.depth_total)
         f3 = lambda: ti.field(float, (nx, ny, nz))  # noqa: E731
         self.rho, self.rho_p, self.mass = f3(), f3(), f3()
+        self.sigma_yield = f3()          # stress at which the virgin line reaches rho_p (a cache)
         self.sigma, self.sigma_prev, self.sigma_peak = f3(), f3(), f3()
         self.energy, self.energy_plastic, self.power, self.depth = f3(), f3(), f3(), f3()
         self.surface = ti.field(float, (nx, ny))
@@ -167,6 +168,7 @@ class Terrain:
         rho0 = np.broadcast_to(self.rho0_by_k, (nx, ny, nz)).astype(real)
         self.rho.from_numpy(rho0)
         self.rho_p.from_numpy(rho0)
+        self.update_yield()
         self.mass.from_numpy((rho0 * self.h0).astype(real))
         for f in (self.sigma, self.sigma_prev, self.sigma_peak, self.energy, self.energy_plastic, self.power):
             f.fill(0.0)
@@ -175,6 +177,13 @@ class Terrain:
         self.totals[None] = [0.0, 0.0, 0.0, 0.0]
         self.region.fill(0)
         kc.kernel_reset_depths(self.mass, self.rho, self.depth, self.surface, self.base_z)
+
+    def update_yield(self) -> None:
+        """Recompute the cached virgin-line stress of every cell from its plastic density."""
+        rp = self.rho_p.to_numpy().astype(np.float64)
+        ks_, c_ = self.rho_ks.to_numpy().astype(np.float64), self.c_index.to_numpy().astype(np.float64)
+        sk = self.sigma_k.to_numpy().astype(np.float64)
+        self.sigma_yield.from_numpy((sk * 10.0 ** ((rp - ks_) / c_)).astype(self.info.real_np))
 
     def set_loads(self, xy: np.ndarray, force: np.ndarray) -> None:
         """Host-side load list (K, 2) m and (K, 3) N (force on the soil, down = -z)."""
@@ -222,7 +231,7 @@ class Terrain:
             self._decay_dt = dt
         kc.kernel_compact(self.rho_ks, self.c_index, self.cs_index, self.sigma_k, self.sigma_s, self.decay,
                           self.cell_area, self.base_z, float(dt), self.sigma, self.mass, self.region,
-                          self.rho, self.rho_p, self.sigma_prev, self.sigma_peak, self.energy,
+                          self.rho, self.rho_p, self.sigma_yield, self.sigma_prev, self.sigma_peak, self.energy,
                           self.energy_plastic, self.power, self.depth, self.surface, self.totals)
 
     def update(self, dt: float) -> None:
@@ -246,6 +255,7 @@ class Terrain:
                 fld.from_numpy(np.asarray(arrays[key], dtype=real))
         if "rho_plastic" not in arrays:
             self.rho_p.copy_from(self.rho)
+        self.update_yield()
         energy = np.asarray(arrays.get("energy", 0.0)).sum()
         plastic = np.asarray(arrays.get("energy_plastic", 0.0)).sum()
         self.totals[None] = [0.0, float(energy), float(plastic), 0.0]

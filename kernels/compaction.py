@@ -59,6 +59,12 @@ def func_virgin(sigma, rho_ks, c_index, sigma_k):
     return rho_ks + c_index * func_log10(ti.max(sigma, 1e-6 * sigma_k) / sigma_k)
 
 
+@ti.func
+def func_virgin_stress(rho_p, rho_ks, c_index, sigma_k):
+    """Stress at which the virgin line reaches density rho_p (inverse of func_virgin)."""
+    return sigma_k * ti.exp((rho_p - rho_ks) / c_index / LOG10_E)
+
+
 @ti.kernel
 def kernel_compact(
     # Model, per layer index k:
@@ -69,7 +75,7 @@ def kernel_compact(
     # Cell state in:
     sigma_in: ti.template(), mass_in: ti.template(), region_in: ti.template(),
     # Cell state in/out:
-    rho_io: ti.template(), rho_p_io: ti.template(), sigma_prev_io: ti.template(),
+    rho_io: ti.template(), rho_p_io: ti.template(), yield_io: ti.template(), sigma_prev_io: ti.template(),
     sigma_peak_io: ti.template(), energy_io: ti.template(), energy_plastic_io: ti.template(),
     # Out:
     power_out: ti.template(), depth_out: ti.template(), surface_out: ti.template(),
@@ -118,9 +124,15 @@ def kernel_compact(
                 continue
             rp_old = rho_p_io[i, j, k]
             el = func_elastic(s_new, cs_index_in[k], sigma_s_in[k])
-            target = ti.max(rp_old, func_virgin(s_new, rho_ks_in[k], c_index_in[k], sigma_k_in[k]) - el)
+            # below the stress at which the virgin line reaches rho_p the target is rho_p
+            # (the elastic part only lowers rho_vcl - e): no logarithm needed
+            target = rp_old
+            if s_new > yield_io[i, j, k]:
+                target = ti.max(rp_old, func_virgin(s_new, rho_ks_in[k], c_index_in[k], sigma_k_in[k]) - el)
             decay = decay_in[k]                  # exp(-dt / tau) of the layer, 0 for tau = 0
             rp_new = target - (target - rp_old) * decay
+            if rp_new != rp_old:
+                yield_io[i, j, k] = func_virgin_stress(rp_new, rho_ks_in[k], c_index_in[k], sigma_k_in[k])
             rho_new = rp_new + el
             dh = m / rho_old - m / rho_new                      # compression positive
             dh_p = m * (rp_new - rp_old) / (rho_old * rho_new)
