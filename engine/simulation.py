@@ -34,6 +34,7 @@ from kernels import diagnostics as kd
 
 WHEEL_COLUMNS = kd.WHEEL_COLUMNS
 RIGID_WHEEL_DT_S = 2e-4
+CHECK_EVERY = 100          # terrain intervals between divergence checks
 STAGES = ("tire_contact", "loads", "stress", "compaction", "diagnostics")
 
 
@@ -150,6 +151,14 @@ class WheelRun:
                     self.surface_work, self.recorder.buffer)
         self.recorder.advance()
 
+    def check_finite(self) -> None:
+        """Raise (a run failure, exit 1) if the rim state is no longer finite: one scalar
+        copied to the host every CHECK_EVERY intervals, not every step."""
+        x = self.tire.X.to_numpy()
+        if not np.all(np.isfinite(x)):
+            raise RuntimeError(f"the run diverged at t = {self.t:.4f} s (rim position {x.tolist()}); "
+                               f"reduce tire_dt_s below {self.steps['dt']:.3g} s or check the soil and drivers")
+
     def snapshot(self, pass_index: int) -> None:
         n = self.tire.n_nodes
         self.snapshots.append({"t_s": self.t, "pass": pass_index,
@@ -169,8 +178,10 @@ class WheelRun:
             t_pass = 0.0
             for ph in sc.phases:
                 apply_drivers(self.tire, ph.drivers)
-                for _ in range(max(1, int(round(ph.duration_s / self.steps["terrain_dt"])))):
+                for n in range(max(1, int(round(ph.duration_s / self.steps["terrain_dt"])))):
                     self.interval(p, ph.drivers)
+                    if n % CHECK_EVERY == CHECK_EVERY - 1:
+                        self.check_finite()
                     t_pass += self.steps["terrain_dt"]
                     while snaps and t_pass >= snaps[0]:
                         snaps.pop(0)

@@ -181,3 +181,19 @@ def test_slip_ratio_definition_and_drive_frames():
     assert math.degrees(math.asin(q[2, 1])) == pytest.approx(3.0)       # spin axis tilted by the camber
     v_wheel = heading_frame(drv).T @ np.array([1.0, 0.0, 0.0])
     assert math.degrees(math.atan2(v_wheel[1], v_wheel[0])) == pytest.approx(10.0, abs=1e-9)
+
+
+def test_a_diverged_run_fails_with_one_line(repo, tmp_path, capsys, monkeypatch):
+    from engine import simulation
+
+    original = simulation.WheelRun.interval
+
+    def poisoned(self, pass_index, drv):        # a blow-up after the first interval
+        original(self, pass_index, drv)
+        self.tire.X[None] = [float("nan")] * 3
+
+    monkeypatch.setattr(simulation.WheelRun, "interval", poisoned)
+    monkeypatch.setattr(simulation, "CHECK_EVERY", 1)
+    rc = cli(["run", str(repo / "configs/scenarios/bekker_rigid_wheel.yaml"), "--quiet", "--out", str(tmp_path / "x")])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 1 and len(err) == 1 and "diverged at t = " in err[0] and "tire_dt_s" in err[0]
