@@ -16,6 +16,7 @@ import taichi as ti
 from engine import backend
 from engine.config import ContactOptions, Soil, TerrainGrid, TireSpec
 from kernels import contact as kc
+from kernels import diagnostics as kd
 
 G = 9.80665
 LAWS = {"penalty": 0, "bekker": 1, "grahn": 2}
@@ -29,7 +30,7 @@ def node_contact_geometry(spec: TireSpec, n_alloc: int):
         radii = [spec.unloaded_radius_m - spec.tread_height_m] * 2 + [spec.unloaded_radius_m]
         for plane, (r, s) in enumerate(zip(radii, (1.0, -1.0, 0.0))):
             sl = slice(plane * nm, (plane + 1) * nm)
-            arc[sl] = 2 * math.pi * spec.unloaded_radius_m / nm if plane == 2 else 2 * math.pi * r / nm
+            arc[sl] = 2 * math.pi * r / nm
             area[sl] = spec.width_m / 3.0 * arc[sl]
             side[sl] = s
     else:
@@ -95,30 +96,24 @@ class SoilContact:
         self.node_arc.from_numpy(arc.astype(real))
         self.node_side.from_numpy(side.astype(real))
         self.shear_disp, self.tau, self.acc_xy = vec2(), vec2(), vec2()
-        self.pressure, self.sinkage, self.acc_weight = (ti.field(float, n_alloc) for _ in range(3))
+        self.pressure, self.acc_weight = ti.field(float, n_alloc), ti.field(float, n_alloc)
         self.acc_force = ti.Vector.field(3, float, n_alloc)
         self.acc_steps = ti.field(ti.i32, ())
         self.acc_pressure_max = ti.field(float, ())
         self.n_alloc = n_alloc
+        self._rut = None          # (nx, ny) output of bekker_rut, made on first use
 
     def reset_nodes(self) -> None:
         """Forget node contact state (a new placement); the soil's memory stays."""
-        for f in (self.shear_disp, self.tau, self.acc_xy, self.pressure, self.sinkage, self.acc_weight,
-                  self.acc_force):
+        for f in (self.shear_disp, self.tau, self.acc_xy, self.pressure, self.acc_weight, self.acc_force):
             f.fill(0.0)
         self.acc_steps[None] = 0
         self.acc_pressure_max[None] = 0.0
 
-    def reset_soil(self) -> None:
-        self.lowest.fill(0.0)
-        self.own_surface.fill(0.0)
-
     def bekker_rut(self) -> np.ndarray:
-        """(nx, ny) rut depth of the Bekker memory after Wong's elastic rebound (m)."""
-        p = self.prm.to_numpy().astype(np.float64)
-        z_u = np.maximum(0.0, -self.lowest.to_numpy().astype(np.float64))
-        k_u = p[kc.C_K0] + p[kc.C_AU] * z_u
-        p_u = p[kc.C_K] * z_u ** p[kc.C_N]
-        plastic = p[kc.C_PLASTIC] > 0
-        rebound = np.where((k_u > 0) & ~plastic, p_u / np.maximum(k_u, 1e-30), 0.0)
-        return z_u - np.minimum(z_u, rebound) if self.law else np.zeros_like(z_u)
+        """(nx, ny) rut depth of the Bekker memory after Wong's elastic rebound (m), by the
+        same function the diagnostics kernel uses for the rut behind the wheel."""
+        if self._rut is None:
+            self._rut = ti.field(float, self.lowest.shape)
+        kd.kernel_bekker_rut(self, self.law, self._rut)
+        return self._rut.to_numpy().astype(np.float64)

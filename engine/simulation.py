@@ -13,6 +13,7 @@ Passes: every pass places the wheel at ``start_x_m`` and runs all phases on the 
 """
 from __future__ import annotations
 
+import functools
 import math
 import time
 from pathlib import Path
@@ -31,6 +32,7 @@ from engine.terrain import Terrain
 from engine.tire import Tire, stable_time_step
 from kernels import contact as kc
 from kernels import diagnostics as kd
+from kernels import tire_dynamics as kt
 
 WHEEL_COLUMNS = kd.WHEEL_COLUMNS
 RIGID_WHEEL_DT_S = 2e-4
@@ -66,6 +68,12 @@ def tire_time_step(sc: WheelScenario, source: str = "<scenario>") -> Dict:
                           f"(expected <= {limit:.4g} s)")
     n_sub = max(1, int(round(sc.coupling.terrain_dt_s / dt)))
     return {"dt": dt, "limit": limit, "n_sub": n_sub, "terrain_dt": n_sub * dt}
+
+
+@functools.lru_cache(maxsize=64)
+def heading_matrix(drv) -> ti.Matrix:
+    """The heading frame of a (frozen, hashable) driver set as a kernel argument, built once."""
+    return ti.Matrix(heading_frame(drv).tolist())
 
 
 class WheelRun:
@@ -142,7 +150,7 @@ class WheelRun:
             self._timed("compaction", kc.kernel_surface_work, tr.load_xy, tr.load_force, tr.load_count,
                         self.contact.prm, self.surface_before, tr.surface, self.surface_work)
         self.t += st["terrain_dt"]
-        heading = ti.Matrix(heading_frame(drv).tolist())
+        heading = heading_matrix(drv)
         self._timed("diagnostics", kd.kernel_record_wheel, self.recorder.row, self.t, pass_index,
                     rolling_radius(drv, sc.tire), sc.tire.unloaded_radius_m + 0.1, 0.5 * sc.tire.width_m,
                     heading, self.tire.nm_kernel, self.tire.pos.shape[0], self.tire.rigid, self.tire.X,
@@ -277,7 +285,7 @@ class Spindle:
         self.run.place(drv)
         self.drivers = drv
         self.tire = self.run.tire
-        self.tire.hold([1] * 6, [0.0] * 6)
+        self.tire.hold([kt.HOLD_SPEED] * 6, [0.0] * 6)
         self.tire.rim_force[None] = [0.0, 0.0, 0.0]
         self.tire.rim_torque[None] = [0.0, 0.0, 0.0]
 
@@ -288,7 +296,7 @@ class Spindle:
         self.tire.X[None] = np.asarray(position, float).astype(real)
         self.tire.R[None] = R.astype(real)
         self.tire.drive_frame[None] = R.astype(real)
-        self.tire.hold([1] * 6, list(np.asarray(velocity, float)) + list(R.T @ w))
+        self.tire.hold([kt.HOLD_SPEED] * 6, list(np.asarray(velocity, float)) + list(R.T @ w))
         n = max(1, int(round(dt / self.run.steps["terrain_dt"])))
         first = self.run.recorder.row
         if first + n > self.run.recorder.chunk:

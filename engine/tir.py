@@ -50,7 +50,7 @@ def parse_tir(path) -> Dict:
     if not p.is_file():
         raise ConfigError(f"{p}: file not found (expected an Adams .tir property file)")
     sections: Dict[str, Dict] = {}
-    current = None
+    current, name = None, None
     pending_key: Tuple[str, int] = None
     for n, raw in enumerate(p.read_text(errors="replace").splitlines(), start=1):
         line = raw.split("$", 1)[0].split("!", 1)[0].strip()
@@ -58,7 +58,8 @@ def parse_tir(path) -> Dict:
             continue
         m = re.fullmatch(r"\[([A-Z0-9_]+)\]", line)
         if m:
-            current = sections.setdefault(m.group(1), {"keys": {}, "rows": [], "line": n})
+            name = m.group(1)
+            current = sections.setdefault(name, {"keys": {}, "rows": [], "line": n})
             pending_key = None
             continue
         if current is None:
@@ -73,7 +74,6 @@ def parse_tir(path) -> Dict:
             key, text = (s.strip() for s in line.split("=", 1))
             current["keys"][key.upper()] = (_value(text, p, n), n)
             continue
-        name = _section_name(current, sections)
         if name in TABLE_SECTIONS:
             try:
                 current["rows"].append([float(v) for v in line.split()])
@@ -83,10 +83,6 @@ def parse_tir(path) -> Dict:
             pending_key = (line.upper(), n)
         # other free text (comment strings) is ignored
     return {"path": p, "sections": sections}
-
-
-def _section_name(current, sections) -> str:
-    return next(k for k, v in sections.items() if v is current)
 
 
 def _value(text: str, path: Path, line: int):

@@ -347,9 +347,8 @@ def run_static_load(sc, source: str = "<scenario>") -> Dict:
     limit = check_static_dt(sc, source)
     tire = Tire(sc.tire, ground=sc.ground)
     wall0 = time.perf_counter()
-    rows, fields, loads = [], {"undeformed": None}, []
-    tire.place(height=sc.tire.unloaded_radius_m)
-    fields["undeformed"] = tire.state()["pos"] - tire.state()["X"]
+    rows, loads = [], []
+    fields = {"undeformed": tire.u_np + np.array([0.0, 0.0, sc.tire.unloaded_radius_m])}
     for k, f in enumerate(sc.loads_n):
         r = static_load(tire, f, dt=sc.dt_s)
         st = r.pop("state")
@@ -357,7 +356,6 @@ def run_static_load(sc, source: str = "<scenario>") -> Dict:
         loads.append(r)
         fields[f"deformed_{k}"] = st["pos"] - np.array([st["X"][0], st["X"][1], 0.0])
         fields[f"contact_force_{k}"] = st["f_contact"]
-    fields["undeformed"] = fields["undeformed"] + np.array([0.0, 0.0, sc.tire.unloaded_radius_m])
     n = tire.n_nodes
     fields["node_plane"] = np.arange(n) // (n // 3 if not tire.rigid else sc.tire.masses_per_plane)
     defl = np.array([r["deflection_m"] for r in loads])

@@ -137,7 +137,7 @@ class Validation:
         self.figures.append(self.figure_lateral(angles, fy, dp))
 
     def case_envelope(self) -> None:
-        s = self.run("cornering_ltx.yaml", "envelope", ["phases.1.duration_s=0.6", "snapshot_times_s=[0.5,0.9]",
+        self.run("cornering_ltx.yaml", "envelope", ["phases.1.duration_s=0.6", "snapshot_times_s=[0.5,0.9]",
                                                          "coupling.terrain=false"])
         with np.load(self.out / "envelope" / "contact_snapshots.npz") as f:
             p, tau = f["pressure"], f["tau"]
@@ -146,7 +146,6 @@ class Validation:
         ratio = np.where(p > 0, np.linalg.norm(tau, axis=-1) / limit, 0.0)
         self.check("Shear envelope", "max |tau| / (c + sigma tan phi) over nodes", float(ratio.max()), "<= 1",
                    ratio.max() <= 1.0 + 1e-6, "1e-6", "tau = tau_max (1 - exp(-j/K)) by construction")
-        del s
 
     def case_multipass(self) -> None:
         s = self.run("multipass_rigid.yaml", "multipass", [])

@@ -12,7 +12,7 @@
     node_area, node_arc, node_side   (N) contact area, circumferential length, and
                    +1 / -1 for a left / right sidewall node (0 otherwise)
     shear_disp     (N) vec2 Janosi shear displacement (circumferential, lateral), m
-    pressure, sinkage, tau (N)       outputs of the last sub-step
+    pressure, tau (N)                outputs of the last sub-step
     acc_force, acc_xy, acc_weight (N), acc_steps (0-d), acc_pressure_max (0-d)
                    reactions on the soil accumulated since the last terrain update
 
@@ -162,7 +162,6 @@ def func_soil_force(n: ti.i32, p, v, Ec, Ey, Er, dt, soil: ti.template(), law: t
     else:
         soil.shear_disp[n] = ti.Vector([0.0, 0.0])
     soil.pressure[n] = sigma
-    soil.sinkage[n] = ti.max(0.0, -p[2])
     soil.tau[n] = tau
     return f
 

@@ -60,6 +60,15 @@ def func_bekker_rut(lowest, prm_k, prm_n, prm_k0, prm_au, plastic, law: ti.templ
 
 
 @ti.kernel
+def kernel_bekker_rut(soil: ti.template(), law: ti.template(), rut_out: ti.template()):
+    """rut_out[i, j] = func_bekker_rut of every column's memory (for fields.npz)."""
+    prm = soil.prm[None]
+    for i, j in rut_out:
+        rut_out[i, j] = func_bekker_rut(soil.lowest[i, j], prm[ct.C_K], prm[ct.C_N], prm[ct.C_K0], prm[ct.C_AU],
+                                        prm[ct.C_PLASTIC], law)
+
+
+@ti.kernel
 def kernel_record_wheel(
     # Record:
     row: ti.i32, t: float, pass_index: ti.i32, r_e: float, rut_offset: float, half_width: float,
