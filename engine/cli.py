@@ -27,6 +27,7 @@ EXAMPLES = {
     "bench": """examples:
   terratire bench stress --threads 1 2 --precision f32 f64
   terratire bench stress --quick --out perf/results
+  terratire bench fft --threads 1 2          # FFT stress path vs direct, 4 m x 2 m x 0.5 m
   terratire bench tire --nm 72 100 200 --precision f32 f64
   terratire bench compaction --threads 1 2
   terratire bench rolling --threads 1 2 --seconds 2
@@ -91,7 +92,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("bench", help="benchmarks (tables + JSON); see perf/",
                        description="Benchmarks from perf/: print a table and write JSON.",
                        epilog=EXAMPLES["bench"], formatter_class=fmt)
-    p.add_argument("case", choices=["stress", "tire", "compaction", "rolling", "all"], help="which benchmark")
+    p.add_argument("case", choices=["stress", "fft", "tire", "compaction", "rolling", "all"],
+                   help="which benchmark (fft: the FFT stress path against direct summation)")
     p.add_argument("--seconds", type=float, default=2.0, help="rolling: simulated seconds timed")
     p.add_argument("--nm", type=int, nargs="+", default=[72, 100, 200], help="tire: masses per plane")
     p.add_argument("--threads", type=int, nargs="+", default=[1, 2])
@@ -293,11 +295,14 @@ def cmd_info(args) -> int:
 
 
 def cmd_bench(args) -> int:
-    from perf import bench_compaction, bench_rolling, bench_stress, bench_tire, scaling_plot
+    from perf import bench_compaction, bench_rolling, bench_stress, bench_stress_fft, bench_tire, scaling_plot
 
-    cases = ["stress", "compaction", "tire", "rolling"] if args.case == "all" else [args.case]
+    cases = ["stress", "fft", "compaction", "tire", "rolling"] if args.case == "all" else [args.case]
     for case in cases:
-        if case == "stress":
+        if case == "fft":
+            bench_stress_fft.main(threads=args.threads, precisions=[p for p in args.precision if p == "f32"] or
+                                  args.precision, arch=args.arch, quick=args.quick, out_dir=args.out)
+        elif case == "stress":
             bench_stress.main(threads=args.threads, precisions=args.precision, arch=args.arch, quick=args.quick,
                               out_dir=args.out)
         elif case == "compaction":

@@ -177,7 +177,12 @@ class TerrainGrid(Strict):
 class StressOptions(Strict):
     """How subsoil stress is evaluated."""
 
-    method: Literal["direct"] = "direct"
+    method: Literal["direct", "fft", "auto"] = Field(
+        "auto", description="direct summation over the loads, FFT convolution per layer, or auto: "
+                            "whichever the cost model says is faster for the grid and the load count")
+    kernel: Literal["point", "cell"] = Field(
+        "point", description="FFT path only: point-load kernel (equals direct summation for loads at column "
+                             "centres) or its mean over the loaded column (no surface overshoot)")
     cutoff: float = Field(1e-3, ge=0.0, lt=1.0, description="point-value cutoff eps of the influence region")
 
 
@@ -396,7 +401,7 @@ class WheelScenario(Strict):
     contact: ContactOptions = ContactOptions()
     coupling: Coupling = Coupling()
     run: RunOptions = RunOptions()
-    tire_dt_s: Optional[float] = Field(None, gt=0.0, description="tire sub-step (default half the limit)")
+    tire_dt_s: Optional[float] = Field(None, gt=0.0, description="tire sub-step (default 0.8 of the limit)")
     start_x_m: float = Field(0.0, description="axle x at the start of each pass")
     start_clearance_m: float = Field(0.002, ge=0.0, description="gap above the surface at placement")
     phases: List[Phase] = Field(min_length=1)

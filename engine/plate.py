@@ -11,6 +11,7 @@ shared exponent n, then k_eq(b) = k_c / b + k_phi by least squares over the size
 """
 from __future__ import annotations
 
+import math
 import time
 from typing import Dict, List, Sequence, Tuple
 
@@ -117,7 +118,11 @@ def cycle_energies(t: np.ndarray, force: np.ndarray, sinkage: np.ndarray, soil_e
 def run_plate(sc: PlateScenario, quiet: bool = True) -> Dict:
     """Run every plate size of the scenario; returns tables, fields and a summary."""
     info = backend.current() or backend.init(sc.run.arch, sc.run.threads, sc.run.precision)
-    terrain = Terrain(sc.terrain, sc.soil, sc.stress)
+    # one load per loaded column: the largest plate's area in columns
+    largest = max(sc.plate.sizes_m)
+    plate_area = math.pi * largest ** 2 if sc.plate.shape == "circle" else largest * (sc.plate.length_m or largest)
+    terrain = Terrain(sc.terrain, sc.soil, sc.stress,
+                      expected_loads=max(1, int(plate_area / sc.terrain.spacing_m ** 2)))
     times, pressures, cycles = pressure_history(sc.load, sc.dt_s)
     n_steps = len(times)
     tables, field_sets, curves = [], [], []

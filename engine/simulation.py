@@ -4,8 +4,9 @@ Per terrain interval (``coupling.terrain_dt_s``): one launch integrates the tire
 ``n_sub`` sub-steps with soil contact in every sub-step (kernels.tire_dynamics with
 kernels.contact); one launch turns the reactions, averaged over the interval, into the
 terrain's load list; the terrain computes subsoil stress and compaction over the interval
-(a few launches); one launch measures the surface work of the loads; one launch writes a
-diagnostics row on the device.  Nothing is copied to the host inside the loop except the
+(one serial launch for the loads' reach, one stress launch per run of layers with the
+same nu, one compaction launch); one serial launch writes a diagnostics row on the device
+and adds the loads' surface work.  Nothing is copied to the host inside the loop except the
 diagnostics buffer, in chunks.
 
 Passes: every pass places the wheel at ``start_x_m`` and runs all phases on the terrain
@@ -13,7 +14,6 @@ Passes: every pass places the wheel at ``start_x_m`` and runs all phases on the 
 """
 from __future__ import annotations
 
-import functools
 import math
 import time
 from pathlib import Path
@@ -36,6 +36,10 @@ from kernels import tire_dynamics as kt
 
 WHEEL_COLUMNS = kd.WHEEL_COLUMNS
 RIGID_WHEEL_DT_S = 2e-4
+# default tire sub-step as a fraction of the stability limit: on the reference rolling case
+# the steady drawbar pull, torque and sinkage at 0.25, 0.5, 0.8 and 0.9 of the limit agree
+# within their spread over the averaging window (DP 230-240 N, sinkage 58.6-58.7 mm)
+DEFAULT_DT_FRACTION = 0.8
 CHECK_EVERY = 100          # terrain intervals between divergence checks
 STAGES = ("tire_contact", "loads", "stress", "compaction", "diagnostics")
 
@@ -56,7 +60,7 @@ def soil_contact_ground(spec: TireSpec, sc: WheelScenario) -> GroundContact:
 def tire_time_step(sc: WheelScenario, source: str = "<scenario>") -> Dict:
     """The sub-step and its limit; a requested dt above the limit is a ConfigError."""
     limit = stable_time_step(sc.tire, soil_contact_ground(sc.tire, sc))
-    default = 0.5 * limit
+    default = DEFAULT_DT_FRACTION * limit
     if sc.tire.model == "rigid":
         # a rigid wheel's own limit is long; resolve the passage of one node spacing
         # (arc / V) and the shear build-up in it instead: 2e-4 s is < 1/20 of it below 5 m/s
@@ -70,12 +74,6 @@ def tire_time_step(sc: WheelScenario, source: str = "<scenario>") -> Dict:
     return {"dt": dt, "limit": limit, "n_sub": n_sub, "terrain_dt": n_sub * dt}
 
 
-@functools.lru_cache(maxsize=64)
-def heading_matrix(drv) -> ti.Matrix:
-    """The heading frame of a (frozen, hashable) driver set as a kernel argument, built once."""
-    return ti.Matrix(heading_frame(drv).tolist())
-
-
 class WheelRun:
     """Tire + terrain + contact of a ``kind: wheel`` scenario, stepped phase by phase."""
 
@@ -84,16 +82,17 @@ class WheelRun:
         self.sc = sc
         self.steps = tire_time_step(sc, source)
         self.tire = Tire(sc.tire, ground=None)
-        self.terrain = Terrain(sc.terrain, sc.soil, sc.stress, max_loads=max(8192, self.tire.pos.shape[0]))
+        n_nodes = self.tire.pos.shape[0]          # at most one load per tire node
+        self.terrain = Terrain(sc.terrain, sc.soil, sc.stress, max_loads=max(8192, n_nodes), expected_loads=n_nodes)
         feedback = sc.coupling.terrain and sc.coupling.terrain_feedback
         self.contact = SoilContact(sc.tire, self.tire.pos.shape[0], sc.soil, sc.contact, sc.terrain,
                                    surface=self.terrain.surface if feedback else None)
         self.tire.attach_soil(self.contact)
         if sc.terrain_state:
             self.load_state(Path(sc.terrain_state), source)
-        self.surface_before = ti.field(float, self.terrain.shape[:2])
-        self.surface_before.copy_from(self.terrain.surface)
         self.surface_work = ti.field(float, ())
+        self.heading = ti.Matrix.field(3, 3, float, ())
+        self._heading_of = None            # the driver set the heading field was written for
         self.zero_totals = ti.Vector.field(4, float, ())
         n_rows = self.rows_per_pass() * sc.passes
         self.recorder = Recorder(WHEEL_COLUMNS, chunk=max(1, min(2048, n_rows)))
@@ -147,16 +146,17 @@ class WheelRun:
         if sc.coupling.terrain:
             self._timed("stress", tr.compute_stress)
             self._timed("compaction", tr.compact, st["terrain_dt"])
-            self._timed("compaction", kc.kernel_surface_work, tr.load_xy, tr.load_force, tr.load_count,
-                        self.contact.prm, self.surface_before, tr.surface, self.surface_work)
         self.t += st["terrain_dt"]
-        heading = heading_matrix(drv)
+        if self._heading_of is not drv:
+            self.heading[None] = heading_frame(drv).tolist()
+            self._heading_of = drv
         self._timed("diagnostics", kd.kernel_record_wheel, self.recorder.row, self.t, pass_index,
                     rolling_radius(drv, sc.tire), sc.tire.unloaded_radius_m + 0.1, 0.5 * sc.tire.width_m,
-                    heading, self.tire.nm_kernel, self.tire.pos.shape[0], self.tire.rigid, self.tire.X,
+                    self.heading, self.tire.nm_kernel, self.tire.pos.shape[0], self.tire.rigid, self.tire.X,
                     self.tire.V, self.tire.W, self.tire.drive_frame, self.tire.pos, self.tire.f_contact,
                     self.contact, self.contact.law, tr.totals if sc.coupling.terrain else self.zero_totals,
-                    self.surface_work, self.recorder.buffer)
+                    tr.load_xy, tr.load_force, tr.load_count, tr.surface_change, self.surface_work,
+                    self.recorder.buffer)
         self.recorder.advance()
 
     def check_finite(self) -> None:

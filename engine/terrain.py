@@ -14,6 +14,7 @@ Also here: :func:`subsoil_stress`, the NumPy-in/NumPy-out public stress function
 """
 from __future__ import annotations
 
+import math
 from typing import Dict, List, Tuple
 
 import numpy as np
@@ -21,6 +22,7 @@ import taichi as ti
 
 from engine import backend
 from engine.config import Soil, StressOptions, TerrainGrid, layer_of_depths, precompression_stress
+from engine.stress_fft import FFTStress, fft_sizes
 from kernels import compaction as kc
 from kernels import subsoil_stress as ks
 
@@ -51,7 +53,6 @@ def subsoil_stress(load_xy, load_force, cell_xyz, nu: float) -> np.ndarray:
     k_loads, m_cells = max(1, load_xy.shape[0]), cells.shape[0]
     xy_f = ti.Vector.field(2, float, k_loads)
     force_f = ti.Vector.field(3, float, k_loads)
-    coef_f = ti.Vector.field(3, float, k_loads)
     count = ti.field(ti.i32, ())
     pts = ti.Vector.field(3, float, max(1, m_cells))
     out = ti.field(float, max(1, m_cells))
@@ -62,9 +63,32 @@ def subsoil_stress(load_xy, load_force, cell_xyz, nu: float) -> np.ndarray:
     p = np.column_stack([cells[:, 0], cells[:, 1], -cells[:, 2]]).astype(real)
     if m_cells:
         pts.from_numpy(np.ascontiguousarray(p))
-    ks.kernel_load_coefficients(force_f, count, float(nu), coef_f)
-    ks.kernel_stress_points(float(nu), ks.nu_quarters(nu), xy_f, coef_f, load_xy.shape[0], pts, out)
+    ks.kernel_stress_points(float(nu), ks.nu_quarters(nu), xy_f, force_f, load_xy.shape[0], pts, out)
     return out.to_numpy()[:m_cells].astype(np.float64)
+
+
+# Cost model of the two stress paths on one CPU thread, from perf.bench_stress_fft on the
+# development machine (2-core Xeon, f32): seconds per load-cell pair of direct summation
+# and per butterfly of the transforms (each update: 3 forward + ceil(nz/2) inverse 2-D FFTs)
+DIRECT_S_PER_PAIR = 6e-10
+FFT_S_PER_BUTTERFLY = 1e-8
+
+
+def choose_stress_method(shape, expected_loads: int, reach: float, spacing: float) -> str:
+    """``direct`` or ``fft``, whichever the cost model expects to be faster per update.
+
+    Direct summation visits the columns within ``reach`` of the loads (all of them when the
+    loads spread over the grid) for every load; the FFT path costs the same whatever the
+    loads.  A tire's few dozen contact nodes favour direct summation; a dense load map
+    (a plate, a vehicle's footprints) favours the FFT.
+    """
+    nx, ny, nz = shape
+    span = int(2 * reach / spacing) + 1
+    cells = min(nx, span) * min(ny, span) * nz
+    direct = expected_loads * cells * DIRECT_S_PER_PAIR
+    p0, p1 = fft_sizes(nx, ny)
+    fft = (3 + (nz + 1) // 2) * 0.5 * p0 * p1 * math.log2(p0 * p1) * FFT_S_PER_BUTTERFLY
+    return "fft" if fft < direct else "direct"
 
 
 def first_yield_stress(rho0: float, rho_ks: float, c: float, cs: float, sigma_k: float,
@@ -98,7 +122,7 @@ class Terrain:
     """
 
     def __init__(self, grid: TerrainGrid, soil: Soil, stress: StressOptions = StressOptions(),
-                 max_loads: int = 8192):
+                 max_loads: int = 8192, expected_loads: int = None):
         self.info = backend.ensure()
         self.generation = self.info.generation
         self.grid, self.soil, self.stress = grid, soil, stress
@@ -134,14 +158,24 @@ class Terrain:
         self.sigma, self.sigma_prev, self.sigma_peak = f3(), f3(), f3()
         self.energy, self.energy_plastic, self.power, self.depth = f3(), f3(), f3(), f3()
         self.surface = ti.field(float, (nx, ny))
+        self.surface_change = ti.field(float, (nx, ny))    # over the last update, m (up +)
         per_k = lambda: ti.field(float, nz)  # noqa: E731
         self.rho_ks, self.c_index, self.cs_index = per_k(), per_k(), per_k()
         self.sigma_k, self.sigma_s, self.tau = per_k(), per_k(), per_k()
         self.decay = per_k()
         self._decay_dt = None
+        # direct summation or the FFT path (engine.stress_fft); auto asks the cost model
+        # (auto without an expected load count: direct, which takes loads anywhere exactly)
+        self.expected_loads = expected_loads
+        self.stress_method = stress.method
+        if stress.method == "auto":
+            self.stress_method = "direct" if expected_loads is None else choose_stress_method(
+                self.shape, int(expected_loads), self.reach, self.dx)
+        self.fft = None
+        if self.stress_method == "fft":
+            self.fft = FFTStress(nx, ny, self.dx, centre_depths, self.nu_by_k, stress.kernel, self.info.real_np)
         self.load_xy = ti.Vector.field(2, float, self.max_loads)
         self.load_force = ti.Vector.field(3, float, self.max_loads)
-        self.load_coef = ti.Vector.field(3, float, self.max_loads)
         self.load_count = ti.field(ti.i32, ())
         self.bbox = ti.Vector.field(4, float, ())
         self.region = ti.Vector.field(4, ti.i32, 3)   # columns in reach: now, last update, the one before
@@ -176,6 +210,7 @@ class Terrain:
         self.stress_cap[None] = 0.0
         self.totals[None] = [0.0, 0.0, 0.0, 0.0]
         self.region.fill(0)
+        self.surface_change.fill(0.0)
         kc.kernel_reset_depths(self.mass, self.rho, self.depth, self.surface, self.base_z)
 
     def update_yield(self) -> None:
@@ -204,15 +239,17 @@ class Terrain:
     def compute_stress(self) -> None:
         """sigma of every cell from the current loads (influence-bounded gather)."""
         backend.require_generation(self.generation, "Terrain")
-        ks.kernel_load_bbox(self.load_xy, self.load_count, self.bbox)
-        ks.kernel_update_region(self.bbox, self.load_count, self.reach, self.origin[0], self.origin[1], self.dx,
-                                self.shape[0], self.shape[1], self.region)
+        ks.kernel_prepare_loads(self.load_xy, self.load_count, self.reach, self.origin[0], self.origin[1], self.dx,
+                                self.shape[0], self.shape[1], self.bbox, self.region)
+        if self.fft is not None:
+            self.fft.compute(self.load_xy, self.load_force, self.load_count, self.origin, self.dx,
+                             self.stress_cap, self.region, self.sigma)
+            return
         for k0, k1, nu in self.nu_groups:
-            ks.kernel_load_coefficients(self.load_force, self.load_count, nu, self.load_coef)
             ks.kernel_stress_grid(nu, ks.nu_quarters(nu), ks.cutoff_factor(nu, self.stress.cutoff),
                                   ks.depth_lanes(k1 - k0),
                                   self.origin[0], self.origin[1], self.dx, k0, k1, self.depth,
-                                  self.load_xy, self.load_coef, self.load_count, self.bbox, self.stress_cap,
+                                  self.load_xy, self.load_force, self.load_count, self.bbox, self.stress_cap,
                                   self.region, self.sigma)
 
     def set_stress(self, sigma: np.ndarray) -> None:
@@ -232,7 +269,8 @@ class Terrain:
         kc.kernel_compact(self.rho_ks, self.c_index, self.cs_index, self.sigma_k, self.sigma_s, self.decay,
                           self.cell_area, self.base_z, float(dt), self.sigma, self.mass, self.region,
                           self.rho, self.rho_p, self.sigma_yield, self.sigma_prev, self.sigma_peak, self.energy,
-                          self.energy_plastic, self.power, self.depth, self.surface, self.totals)
+                          self.energy_plastic, self.power, self.depth, self.surface, self.surface_change,
+                          self.totals)
 
     def update(self, dt: float) -> None:
         """One terrain update: stress of the current loads, then compaction over dt."""

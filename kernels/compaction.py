@@ -79,14 +79,16 @@ def kernel_compact(
     sigma_peak_io: ti.template(), energy_io: ti.template(), energy_plastic_io: ti.template(),
     # Out:
     power_out: ti.template(), depth_out: ti.template(), surface_out: ti.template(),
-    totals_out: ti.template(),
+    surface_change_out: ti.template(), totals_out: ti.template(),
 ):
     """Advance the cells by dt under ``sigma_in`` and rebuild heights, depths, surface.
 
     Only the columns of the union of ``region_in[0..2]`` (the loads' reach now and at the
-    two updates before, see kernels.subsoil_stress.kernel_update_region) are visited:
+    two updates before, see kernels.subsoil_stress.kernel_prepare_loads) are visited:
     every other column has had zero stress for two updates and nothing left to change.
 
+    ``surface_change_out[i, j]`` is the column's surface rise over this update (0 for the
+    columns not visited), which the wheel diagnostics turn into the loads' surface work.
     ``totals_out[None]`` holds (energy of this update, energy total, plastic total,
     power total) over the grid; the totals are running sums of the updates' increments
     (so that untouched columns can be skipped; reset them with the fields).
@@ -105,6 +107,7 @@ def kernel_compact(
         if not active:
             for k in range(nz):
                 power_out[i, j, k] = 0.0
+            surface_change_out[i, j] = 0.0
             continue
         col_height = 0.0
         step_e = 0.0
@@ -151,6 +154,7 @@ def kernel_compact(
             h = m / rho_new
             depth_out[i, j, k] = col_height + 0.5 * h            # from the top, fixed below
             col_height += h
+        surface_change_out[i, j] = base_z + col_height - surface_out[i, j]
         surface_out[i, j] = base_z + col_height
         totals_out[None] += ti.Vector([step_e, step_e, step_p, step_e / dt])
 

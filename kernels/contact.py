@@ -191,20 +191,3 @@ def kernel_loads_to_terrain(n_nodes: ti.i32, soil: ti.template(), cap: ti.templa
             stress_cap[None] = soil.acc_pressure_max[None]
         soil.acc_pressure_max[None] = 0.0
         soil.acc_steps[None] = 0
-
-
-@ti.kernel
-def kernel_surface_work(load_xy: ti.template(), load_force: ti.template(), load_count: ti.template(),
-                        prm: ti.template(), surface_before: ti.template(), surface: ti.template(),
-                        work_out: ti.template()):
-    """Work of the loads on the soil surface over one terrain update: sum F_z dH at the loads.
-
-    ``surface_before`` is then brought up to date.
-    """
-    nx, ny = surface.shape[0], surface.shape[1]
-    for k in range(load_count[None]):
-        i, j, inside = func_column(load_xy[k][0], load_xy[k][1], prm[None], nx, ny)
-        if inside:
-            work_out[None] += load_force[k][2] * (surface[i, j] - surface_before[i, j])
-    for i, j in surface:
-        surface_before[i, j] = surface[i, j]

@@ -72,20 +72,28 @@ def kernel_bekker_rut(soil: ti.template(), law: ti.template(), rut_out: ti.templ
 def kernel_record_wheel(
     # Record:
     row: ti.i32, t: float, pass_index: ti.i32, r_e: float, rut_offset: float, half_width: float,
-    heading: ti.types.matrix(3, 3, float),
+    heading_in: ti.template(),
     # Tire in:
     nm: ti.i32, n_nodes: ti.i32, rigid: ti.template(), X: ti.template(), V: ti.template(), W: ti.template(),
     drive_frame: ti.template(), pos: ti.template(), f_contact: ti.template(),
     # Soil in:
-    soil: ti.template(), law: ti.template(), totals_in: ti.template(), surface_work: ti.template(),
+    soil: ti.template(), law: ti.template(), totals_in: ti.template(),
+    load_xy_in: ti.template(), load_force_in: ti.template(), load_count_in: ti.template(),
+    surface_change_in: ti.template(),
     # Out:
-    buffer_out: ti.template(),
+    surface_work_io: ti.template(), buffer_out: ti.template(),
 ):
     """One row of WHEEL_COLUMNS: forces on the wheel in the heading frame, moments about the
     axle (my = driving torque = minus the soil's moment about the spin axis), sinkage below
-    the undisturbed surface per plane, rut depth behind the wheel, soil energy and power."""
+    the undisturbed surface per plane, rut depth behind the wheel, soil energy and power.
+
+    The surface work of the loads accumulates here: sum of F_z dH over the loads, with dH
+    the surface change of each load's column in the last terrain update (zero without one).
+    ``heading_in[None]`` is the heading frame (a field: a matrix argument costs ~0.15 ms
+    of Python per launch)."""
     ti.loop_config(serialize=True)
     for _ in range(1):
+        heading = heading_in[None]
         Xs, Vs, Ws = X[None], V[None], W[None]
         spin = ti.Vector([drive_frame[None][0, 1], drive_frame[None][1, 1], drive_frame[None][2, 1]])
         F = ti.Vector([0.0, 0.0, 0.0])
@@ -119,6 +127,10 @@ def kernel_record_wheel(
         # rut: mean over the wheel's width of the column rut a fixed distance behind the axle
         prm = soil.prm[None]
         nx, ny = soil.lowest.shape[0], soil.lowest.shape[1]
+        for k in range(load_count_in[None]):
+            ci, cj, inside = ct.func_column(load_xy_in[k][0], load_xy_in[k][1], prm, nx, ny)
+            if inside:
+                surface_work_io[None] += load_force_in[k][2] * surface_change_in[ci, cj]
         rut_sum = 0.0
         rut_n = 0
         i = ti.cast(ti.floor((Xs[0] - rut_offset - prm[ct.C_ORIGIN_X]) / prm[ct.C_DX]), ti.i32)
@@ -132,7 +144,7 @@ def kernel_record_wheel(
         vals = ti.Vector([t, ti.cast(pass_index, float), Xs[0], vx, omega, slip,
                           ti.atan2(vy, ti.max(ti.abs(vx), 1e-12)) * 180.0 / 3.141592653589793,
                           Fh[0], Fh[1], Fh[2], Mh[0], -M.dot(spin), Mh[2], sink[0], sink[1], sink[2],
-                          rut_sum / ti.max(1, rut_n), tot[1], tot[3], surface_work[None],
+                          rut_sum / ti.max(1, rut_n), tot[1], tot[3], surface_work_io[None],
                           ti.cast(n_contact, float), p_max])
         for c in ti.static(range(len(WHEEL_COLUMNS))):
             buffer_out[row, c] = vals[c]

@@ -16,9 +16,9 @@ Powers.  ``t^(nu/2)`` is built at compile time from products, ``sqrt`` and
 run-time ``ti.pow`` otherwise (about 25x slower on CPU).  ``nu_quarters`` is the
 static selector: ``round(2 nu)`` for the fast path, ``-1`` for the general one.
 
-Gather form: every cell loops over the loads (no atomics).  Loads are given as
-precomputed coefficients so the pair loop does no redundant work:
-``a_k = nu W_k / (2 pi)`` and ``(bx, by)_k = nu (nu - 2) H_k / (2 pi)``.
+Gather form: every cell loops over the loads (no atomics).  A pair is
+``p (a W_k + b (H_k . d) / z)`` with ``p = t^(nu/2) / R^2``, ``a = nu / (2 pi)`` and
+``b = nu (nu - 2) / (2 pi)``; the cells of one column block share the x-y part.
 
 Influence cutoff (grid kernel only): a cell whose horizontal distance to the
 bounding box of all loads exceeds ``f z`` is skipped (sigma = 0), where
@@ -67,34 +67,22 @@ def func_pow_t(t, nu, q: ti.template()):
 
 @ti.func
 def func_sum_loads(x, y, z, nu, q: ti.template(),
-                   load_xy: ti.template(), load_coef: ti.template(), n_loads):
-    """Superposed sigma_z at (x, y, depth z > 0) of loads 0..n_loads-1."""
+                   load_xy: ti.template(), load_force: ti.template(), n_loads):
+    """Superposed sigma_z at (x, y, depth z > 0) of loads 0..n_loads-1 (z may be a vector of
+    depths: the x-y part of each pair is then shared by them)."""
     z2 = z * z
     inv_z = 1.0 / z
     s = z * 0.0
+    a = -nu * INV_TWO_PI               # pair coefficients: a W and b H (module docstring)
+    b = nu * (nu - 2.0) * INV_TWO_PI
     for k in range(n_loads):
         dx = x - load_xy[k][0]
         dy = y - load_xy[k][1]
         inv_r2 = 1.0 / (dx * dx + dy * dy + z2)
         p = func_pow_t(z2 * inv_r2, nu, q) * inv_r2
-        c = load_coef[k]
-        s += p * (c[0] + (c[1] * dx + c[2] * dy) * inv_z)
+        f = load_force[k]
+        s += p * (a * f[2] + b * (f[0] * dx + f[1] * dy) * inv_z)
     return s
-
-
-@ti.kernel
-def kernel_load_coefficients(
-    # Loads in:
-    load_force_in: ti.template(), count_in: ti.template(),
-    # Model:
-    nu: float,
-    # Loads out:
-    load_coef_out: ti.template(),
-):
-    """Turn world-frame forces on the soil into pair coefficients (a, bx, by)."""
-    for k in range(count_in[None]):
-        f = load_force_in[k]
-        load_coef_out[k] = ti.Vector([-nu * f[2], nu * (nu - 2.0) * f[0], nu * (nu - 2.0) * f[1]]) * INV_TWO_PI
 
 
 @ti.kernel
@@ -102,7 +90,7 @@ def kernel_stress_points(
     # Model:
     nu: float, q: ti.template(),
     # Loads in:
-    load_xy_in: ti.template(), load_coef_in: ti.template(), n_loads: ti.i32,
+    load_xy_in: ti.template(), load_force_in: ti.template(), n_loads: ti.i32,
     # Cells in: (x, y, depth) per point
     point_in: ti.template(),
     # Out:
@@ -111,31 +99,18 @@ def kernel_stress_points(
     """sigma_z at an arbitrary list of points (x, y, depth > 0)."""
     for m in point_in:
         c = point_in[m]
-        sigma_out[m] = func_sum_loads(c[0], c[1], c[2], nu, q, load_xy_in, load_coef_in, n_loads)
+        sigma_out[m] = func_sum_loads(c[0], c[1], c[2], nu, q, load_xy_in, load_force_in, n_loads)
 
 
 @ti.kernel
-def kernel_load_bbox(
-    load_xy_in: ti.template(), count_in: ti.template(), bbox_out: ti.template(),
+def kernel_prepare_loads(
+    load_xy_in: ti.template(), count_in: ti.template(), reach: float, origin_x: float, origin_y: float,
+    spacing: float, nx: ti.i32, ny: ti.i32, bbox_out: ti.template(), region_io: ti.template(),
 ):
-    """Bounding box (xmin, xmax, ymin, ymax) of the loads, written to a 4-vector field."""
-    ti.loop_config(serialize=True)
-    for _ in range(1):
-        lo = ti.Vector([1e30, 1e30])
-        hi = ti.Vector([-1e30, -1e30])
-        for k in range(count_in[None]):
-            lo = ti.min(lo, load_xy_in[k])
-            hi = ti.max(hi, load_xy_in[k])
-        bbox_out[None] = ti.Vector([lo[0], hi[0], lo[1], hi[1]])
+    """Bounding box of the loads and the columns they reach, in one serial launch.
 
-
-@ti.kernel
-def kernel_update_region(
-    bbox_in: ti.template(), count_in: ti.template(), reach: float, origin_x: float, origin_y: float,
-    spacing: float, nx: ti.i32, ny: ti.i32, region_io: ti.template(),
-):
-    """Columns the loads can reach: region[0] now, region[1] and region[2] the two before.
-
+    ``bbox_out[None]`` = (xmin, xmax, ymin, ymax) of the loads.  ``region_io``: [0] the
+    columns within ``reach`` of the box now, [1] and [2] the two updates before.
     ``reach`` = (largest cutoff factor) x (deepest cell depth), m.  A region is
     (i0, i1, j0, j1), half-open; empty without loads.  Stress is evaluated on the union of
     now and before (so cells that leave the reach are set back to zero once), compaction
@@ -144,11 +119,17 @@ def kernel_update_region(
     """
     ti.loop_config(serialize=True)
     for _ in range(1):
+        lo = ti.Vector([1e30, 1e30])
+        hi = ti.Vector([-1e30, -1e30])
+        for k in range(count_in[None]):
+            lo = ti.min(lo, load_xy_in[k])
+            hi = ti.max(hi, load_xy_in[k])
+        bb = ti.Vector([lo[0], hi[0], lo[1], hi[1]])
+        bbox_out[None] = bb
         region_io[2] = region_io[1]
         region_io[1] = region_io[0]
         r = ti.Vector([0, 0, 0, 0])
         if count_in[None] > 0:
-            bb = bbox_in[None]
             r[0] = ti.max(0, ti.cast(ti.floor((bb[0] - reach - origin_x) / spacing - 0.5), ti.i32))
             r[1] = ti.min(nx, ti.cast(ti.floor((bb[1] + reach - origin_x) / spacing - 0.5), ti.i32) + 2)
             r[2] = ti.max(0, ti.cast(ti.floor((bb[2] - reach - origin_y) / spacing - 0.5), ti.i32))
@@ -184,7 +165,7 @@ def kernel_stress_grid(
     origin_x: float, origin_y: float, spacing: float, k_begin: ti.i32, k_end: ti.i32,
     depth_in: ti.template(),
     # Loads in:
-    load_xy_in: ti.template(), load_coef_in: ti.template(), count_in: ti.template(), bbox_in: ti.template(),
+    load_xy_in: ti.template(), load_force_in: ti.template(), count_in: ti.template(), bbox_in: ti.template(),
     cap_in: ti.template(), region_in: ti.template(),
     # Out:
     sigma_out: ti.template(),
@@ -218,7 +199,7 @@ def kernel_stress_grid(
         z = ti.Vector([depth_in[i, j, ti.min(k0 + l, k_end - 1)] for l in ti.static(range(lanes))])
         s = z * 0.0
         if n_loads > 0 and ox * ox + oy * oy <= (cutoff_f * z.max()) ** 2:
-            s = func_sum_loads(x, y, z, nu, q, load_xy_in, load_coef_in, n_loads)
+            s = func_sum_loads(x, y, z, nu, q, load_xy_in, load_force_in, n_loads)
             if cap > 0.0:
                 s = ti.min(s, cap)
         for l in ti.static(range(lanes)):

@@ -11,10 +11,12 @@ export TI_LOG_LEVEL=error
 python -m pip install -q -e ".[test]" >/dev/null 2>&1 || pip install -q -e ".[test]"
 terratire info | tee "$OUT/info.txt"
 echo "== tests on CUDA"
-timeout 150 python -m pytest -q --backend cuda tests/test_stress.py tests/test_compaction.py tests/test_tire.py \
+timeout 150 python -m pytest -q --backend cuda tests/test_stress.py tests/test_stress_fft.py tests/test_compaction.py tests/test_tire.py \
     -k "not calibrated" 2>&1 | tail -5 | tee "$OUT/tests.txt"
 echo "== benchmarks on CUDA"
 timeout 60 python -m perf.bench_stress --arch cuda --threads 1 --precision f32 f64 --out "$OUT" > "$OUT/stress.txt" 2>&1
+timeout 60 python -m perf.bench_stress_fft --arch cuda --threads 1 --precision f32 --quick --out "$OUT" \
+    > "$OUT/stress_fft.txt" 2>&1
 timeout 40 python -m perf.bench_compaction --arch cuda --threads 1 --precision f32 f64 --quick --out "$OUT" \
     > "$OUT/compaction.txt" 2>&1
 timeout 40 python -m perf.bench_tire --arch cuda --nm 100 --precision f32 --steps 2000 --out "$OUT" > "$OUT/tire.txt" 2>&1
@@ -30,6 +32,10 @@ p = out / "bench_stress.json"
 if p.is_file():
     for r in json.loads(p.read_text())["rows"]:
         row(f"stress {r['grid']} {r['precision']} nu {r['nu']:g}", r["pairs_per_s"], "pairs/s")
+p = out / "bench_stress_fft.json"
+if p.is_file():
+    for r in json.loads(p.read_text())["rows"]:
+        row(f"stress fft/direct speedup, {r['case']} ({r['loads']} loads)", r["speedup"], "x")
 p = out / "bench_compaction.json"
 if p.is_file():
     for r in json.loads(p.read_text())["rows"]:

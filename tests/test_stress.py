@@ -79,15 +79,12 @@ def _stress_with_power(nu, q, pts, xy, force):
     from kernels import subsoil_stress as ks
 
     K, M = len(xy), len(pts)
-    xy_f, f_f, c_f = ti.Vector.field(2, float, K), ti.Vector.field(3, float, K), ti.Vector.field(3, float, K)
-    cnt = ti.field(ti.i32, ())
+    xy_f, f_f = ti.Vector.field(2, float, K), ti.Vector.field(3, float, K)
     p_f, out = ti.Vector.field(3, float, M), ti.field(float, M)
     xy_f.from_numpy(xy)
     f_f.from_numpy(force)
-    cnt[None] = K
     p_f.from_numpy(pts)
-    ks.kernel_load_coefficients(f_f, cnt, nu, c_f)
-    ks.kernel_stress_points(nu, q, xy_f, c_f, K, p_f, out)
+    ks.kernel_stress_points(nu, q, xy_f, f_f, K, p_f, out)
     return out.to_numpy().astype(np.float64)
 
 
