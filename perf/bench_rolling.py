@@ -1,10 +1,12 @@
 """The reference rolling case end to end: real-time factor (wall / sim) and time per stage.
 
-LTX tire (Nm = 100), sandy loam 11 %, 20 mm grid 0.5 m deep in 20 cells, 1 m/s, 10 % slip,
-terrain every 2 ms, f32 (configs/scenarios/rolling_ltx.yaml); the rolling phase is timed
-after a warm-up that compiles every kernel, so the numbers are the steady cost.
+``reference``: LTX tire (Nm = 100), sandy loam 11 %, 20 mm grid 0.5 m deep in 20 cells,
+1 m/s, 10 % slip, terrain every 2 ms, f32 (configs/scenarios/rolling_ltx.yaml).
+``fast``: the same with the soil in 10 cells, updated every 10 ms, cutoff 1e-2
+(configs/scenarios/rolling_ltx_fast.yaml).  The rolling phase is timed after a warm-up
+that compiles every kernel, so the numbers are the steady cost.
 
-    python -m perf.bench_rolling [--threads 1 2] [--seconds 2.0] [--precision f32]
+    python -m perf.bench_rolling [--threads 1 2] [--seconds 2.0] [--precision f32] [--cases reference fast]
 """
 from __future__ import annotations
 
@@ -14,17 +16,18 @@ from pathlib import Path
 
 from perf.common import print_table, write_results
 
-SCENARIO = Path(__file__).resolve().parent.parent / "configs" / "scenarios" / "rolling_ltx.yaml"
+SCENARIOS = Path(__file__).resolve().parent.parent / "configs" / "scenarios"
+CASES = {"reference": SCENARIOS / "rolling_ltx.yaml", "fast": SCENARIOS / "rolling_ltx_fast.yaml"}
 
 
-def time_rolling(threads, precision, arch, seconds, overrides=()):
+def time_rolling(threads, precision, arch, seconds, overrides=(), case="reference"):
     from engine import backend
     from engine.config import load_scenario
     from engine.drivers import apply_drivers
     from engine.simulation import WheelRun
 
     backend.init(arch, threads, precision)
-    sc, _ = load_scenario(SCENARIO, [f"run.precision={precision}"] + list(overrides))
+    sc, _ = load_scenario(CASES[case], [f"run.precision={precision}"] + list(overrides))
     run = WheelRun(sc)
     roll = sc.phases[-1].drivers
     run.place(roll)
@@ -40,18 +43,19 @@ def time_rolling(threads, precision, arch, seconds, overrides=()):
     backend.sync()
     wall = time.perf_counter() - t0
     sim = n * run.steps["terrain_dt"]
-    return {"threads": threads, "precision": precision, "arch": arch, "sim_s": sim, "wall_s": wall,
+    return {"case": case, "threads": threads, "precision": precision, "arch": arch, "sim_s": sim, "wall_s": wall,
             "wall_per_sim": wall / sim, "tire_dt_s": run.steps["dt"], "substeps_per_update": run.steps["n_sub"],
             "stage_wall_per_sim": {k: (run.stage_s[k] - stages0[k]) / sim for k in run.stage_s}}
 
 
-def main(threads=(1, 2), precisions=("f32",), arch="cpu", seconds=2.0, out_dir=Path("perf/results")):
-    rows = [time_rolling(th, p, arch, seconds) for p in precisions for th in threads]
+def main(threads=(1, 2), precisions=("f32",), arch="cpu", seconds=2.0, out_dir=Path("perf/results"),
+         cases=("reference", "fast")):
+    rows = [time_rolling(th, p, arch, seconds, case=c) for c in cases for p in precisions for th in threads]
     stages = list(rows[0]["stage_wall_per_sim"])
-    header = f"{'prec':4s} {'thr':>3s} {'wall/sim':>8s} " + " ".join(f"{s[:12]:>12s}" for s in stages)
-    print_table(header, [f"{r['precision']:4s} {r['threads']:3d} {r['wall_per_sim']:8.2f} "
+    header = f"{'case':9s} {'prec':4s} {'thr':>3s} {'wall/sim':>8s} " + " ".join(f"{s[:12]:>12s}" for s in stages)
+    print_table(header, [f"{r['case']:9s} {r['precision']:4s} {r['threads']:3d} {r['wall_per_sim']:8.2f} "
                          + " ".join(f"{r['stage_wall_per_sim'][s]:12.3f}" for s in stages) for r in rows])
-    return write_results(out_dir, "rolling", rows, {"scenario": str(SCENARIO.name)})
+    return write_results(out_dir, "rolling", rows, {"scenarios": {c: CASES[c].name for c in cases}})
 
 
 if __name__ == "__main__":
@@ -61,5 +65,6 @@ if __name__ == "__main__":
     ap.add_argument("--arch", default="cpu")
     ap.add_argument("--seconds", type=float, default=2.0)
     ap.add_argument("--out", type=Path, default=Path("perf/results"))
+    ap.add_argument("--cases", nargs="+", choices=list(CASES), default=list(CASES))
     a = ap.parse_args()
-    main(a.threads, a.precision, a.arch, a.seconds, a.out)
+    main(a.threads, a.precision, a.arch, a.seconds, a.out, a.cases)

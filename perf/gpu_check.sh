@@ -43,5 +43,5 @@ if p.is_file():
 p = out / "bench_rolling.json"
 if p.is_file():
     for r in json.loads(p.read_text())["rows"]:
-        row(f"reference rolling run {r['precision']} (cuda)", r["wall_per_sim"], "wall/sim")
+        row(f"{r.get('case', 'reference')} rolling run {r['precision']} (cuda)", r["wall_per_sim"], "wall/sim")
 PY

@@ -31,9 +31,10 @@ def series(results: Path):
     f = results / "bench_rolling.json"
     if f.is_file():
         rows = json.loads(f.read_text())["rows"]
-        for prec in sorted({r["precision"] for r in rows}):
-            pts = sorted((r["threads"], 1.0 / r["wall_per_sim"]) for r in rows if r["precision"] == prec)
-            out.append((f"reference rolling run {prec}", pts))
+        for case, prec in sorted({(r.get("case", "reference"), r["precision"]) for r in rows}):
+            pts = sorted((r["threads"], 1.0 / r["wall_per_sim"]) for r in rows
+                         if r["precision"] == prec and r.get("case", "reference") == case)
+            out.append((f"{case} rolling run {prec}", pts))
     return [(label, pts) for label, pts in out if len(pts) > 1]
 
 

@@ -197,3 +197,19 @@ def test_a_diverged_run_fails_with_one_line(repo, tmp_path, capsys, monkeypatch)
     rc = cli(["run", str(repo / "configs/scenarios/bekker_rigid_wheel.yaml"), "--quiet", "--out", str(tmp_path / "x")])
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 1 and len(err) == 1 and "diverged at t = " in err[0] and "tire_dt_s" in err[0]
+
+
+def test_fast_preset_keeps_the_contact_and_the_soil_totals(repo, tmp_path):
+    """rolling_ltx_fast.yaml coarsens only the soil update (10 cells, 10 ms, cutoff 1e-2):
+    the contact results are the reference ones, the soil energy and the largest density
+    increase stay within 10 % of the reference grid's."""
+    runs = {}
+    for name in ("rolling_ltx.yaml", "rolling_ltx_fast.yaml"):
+        res = run_scenario(repo / "configs/scenarios" / name, SHORT, tmp_path / name)
+        with np.load(res["run_dir"] / "fields.npz") as f:
+            runs[name] = (res["summary"], {"density_change": f["density_change"]})
+    (ref, f_ref), (fast, f_fast) = runs["rolling_ltx.yaml"], runs["rolling_ltx_fast.yaml"]
+    for key in ("drawbar_pull_n", "torque_nm", "sinkage_m", "fz_n"):
+        assert fast[key] == pytest.approx(ref[key], rel=0.01, abs=1.0 if key == "drawbar_pull_n" else 0.0), key
+    assert fast["soil_energy_j"] == pytest.approx(ref["soil_energy_j"], rel=0.10)
+    assert f_fast["density_change"].max() == pytest.approx(f_ref["density_change"].max(), rel=0.10)
