@@ -17,6 +17,13 @@ unit downward force and to unit horizontal forces in x and y applied at one colu
 complex array), the work maps and the twiddle tables; :meth:`FFTStress.compute` is a
 fixed sequence of 8 launches (kernels.stress_fft) and copies nothing to the host.
 Layers may have different nu: the table holds each layer's own kernel.
+
+Limits: the kernels are built for the undeformed cell depths ((k + 1/2) h0; direct
+summation uses the current ones, which differ by the compaction of the cells above: well
+under a millimetre in the shipped scenarios); a load's part beyond the outermost column
+centres is dropped; memory and set-up grow with the padded transform (a 4 m x 2 m grid at
+20 mm: 512 x 256 per layer, 3 s of NumPy set-up), so the path is for grids of up to a few
+hundred thousand columns, not a 100 m field.
 """
 from __future__ import annotations
 

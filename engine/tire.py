@@ -137,6 +137,7 @@ class Tire:
         vec = lambda: ti.Vector.field(3, float, n_alloc)  # noqa: E731
         self.u, self.ec, self.er = vec(), vec(), vec()
         self.pos, self.vel, self.d, self.dd, self.f_elem, self.f_contact = vec(), vec(), vec(), vec(), vec(), vec()
+        self.axis_c, self.axis_r = vec(), vec()      # nodes' world axes (work, per sub-step)
         self.node_mass = ti.field(float, n_alloc)
         self.u.from_numpy(pad(u))
         self.ec.from_numpy(pad(ec))
@@ -250,7 +251,7 @@ class Tire:
                                 self.node_mass, self.u, self.ec, self.er, self.rim_mass, self.inertia,
                                 self.gravity, self.rim_force, self.rim_torque, self.dof_held, self.dof_target,
                                 self.drive_frame, self.X, self.V, self.W, self.R, self.pos, self.vel, self.d,
-                                self.dd, self.f_elem, self.f_contact, self.contact_total)
+                                self.dd, self.axis_c, self.axis_r, self.f_elem, self.f_contact, self.contact_total)
 
     def energy(self, dt: float = 0.0, ground: bool = True) -> Dict[str, float]:
         """Kinetic, elastic and ground-penalty energy (J); pass the run's ``dt`` to measure
@@ -258,7 +259,8 @@ class Tire:
         mode = kt.GROUND_RIGID if ground and self.ground_mode(True) == kt.GROUND_RIGID else kt.GROUND_NONE
         kt.kernel_tire_energy(0.5 * float(dt), self.nm_kernel, self.rigid, mode, self.prm, self.node_mass,
                               self.u, self.ec, self.er, self.rim_mass, self.inertia, self.X, self.V, self.W,
-                              self.R, self.pos, self.vel, self.d, self.dd, self.f_elem, self.energy_out)
+                              self.R, self.pos, self.vel, self.d, self.dd, self.axis_c, self.axis_r, self.f_elem,
+                              self.energy_out)
         e = self.energy_out.to_numpy().astype(np.float64)
         return {"kinetic_j": e[0], "elastic_j": e[1], "ground_j": e[2], "total_j": float(e.sum())}
 

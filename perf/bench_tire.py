@@ -4,7 +4,8 @@ Cases (issue 3): the calibrated Michelin LTX A/T2 with Nm = 72, 100 and 200 mass
 plane, f32 and f64, (a) in free flight (elements, rim, integration only) and (b) settled
 3 cm into sandy loam 11 % with Bekker contact, Janosi shear and bulldozing at every node
 (the rolling runs' inner loop).  Also reports each tire's largest stable dt and the
-real-time cost it implies (us per sub-step / dt = wall/sim of the tire alone).
+real-time cost it implies at the wheel runs' default dt (0.8 of the limit): us per
+sub-step / dt = wall/sim of the tire alone.
 
     python -m perf.bench_tire [--nm 72 100 200] [--precision f32 f64] [--steps 20000]
 """
@@ -23,6 +24,7 @@ def time_case(nm: int, precision: str, contact: bool, steps: int, threads: int =
     from engine.config import ContactOptions, TerrainGrid, load_soil, read_yaml, validate
     from engine.config import TireSpec
     from engine.contact import SoilContact
+    from engine.simulation import DEFAULT_DT_FRACTION
     from engine.tire import Tire, stable_time_step
 
     backend.init(arch, threads, precision)
@@ -30,7 +32,8 @@ def time_case(nm: int, precision: str, contact: bool, steps: int, threads: int =
     data["masses_per_plane"] = nm
     spec = validate(TireSpec, data, "michelin_ltx_at2.yaml")
     tire = Tire(spec, ground=None)
-    dt = 0.5 * stable_time_step(spec)
+    limit = stable_time_step(spec)
+    dt = DEFAULT_DT_FRACTION * limit             # the wheel runs' default sub-step
     if contact:
         grid = TerrainGrid(length_m=2.0, width_m=1.0, spacing_m=0.02, depth_m=0.5, cells_per_column=1)
         tire.attach_soil(SoilContact(spec, tire.pos.shape[0], load_soil("sandy_loam_11"), ContactOptions(), grid))
@@ -50,7 +53,7 @@ def time_case(nm: int, precision: str, contact: bool, steps: int, threads: int =
         best = min(best, (time.perf_counter() - t0) / steps)
     n_contact = int((tire.soil_contact.pressure.to_numpy() > 0).sum()) if contact else 0
     return {"nm": nm, "nodes": 3 * nm, "precision": precision, "contact": contact, "threads": threads,
-            "arch": arch, "us_per_substep": best * 1e6, "stable_dt_s": 2 * dt, "run_dt_s": dt,
+            "arch": arch, "us_per_substep": best * 1e6, "stable_dt_s": limit, "run_dt_s": dt,
             "tire_wall_per_sim": best / dt, "nodes_in_contact": n_contact}
 
 
