@@ -63,8 +63,9 @@ GROUND_SOIL = 2
 
 @ti.func
 def func_world_axes(n_nodes, R, ec, er, axis_c, axis_r):
-    """World-frame circumferential and radial axes of every node, once per sub-step (every
-    element, damper and the contact use them: computing them once took ~40 % off a step)."""
+    """World-frame circumferential and radial axes of every node, once per sub-step: the
+    elements, the dampers and the contact all use them (they were recomputed up to seven
+    times per node and sub-step)."""
     for n in range(n_nodes):
         axis_c[n] = R @ ec[n]
         axis_r[n] = R @ er[n]
