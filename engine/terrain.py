@@ -6,9 +6,11 @@ bottom plus the sum of its cell heights, so ruts and rebound follow from the den
 law alone.  Soil properties vary with depth: each cell takes the layer that holds its
 *initial* centre depth.
 
-One :meth:`Terrain.update` = subsoil stress of the current loads (one coefficient and
-one stress launch per run of layers with the same Froehlich nu) + one compaction
-launch over the whole grid.  Nothing is copied to the host.
+One :meth:`Terrain.update` = subsoil stress of the current loads (one launch for the
+loads' reach, then one direct-summation launch per run of layers with the same Froehlich
+nu, or the FFT path of engine.stress_fft: ``stress.method``, chosen by
+:func:`choose_stress_method` under ``auto``) + one compaction launch over the columns in
+reach.  Nothing is copied to the host.
 
 Also here: :func:`subsoil_stress`, the NumPy-in/NumPy-out public stress function.
 """
