@@ -94,6 +94,7 @@ def kernel_compact(
     (so that untouched columns can be skipped; reset them with the fields).
     """
     nz = rho_io.shape[2]
+    inv_dt = 1.0 / dt
     before = totals_out[None]
     totals_out[None] = ti.Vector([0.0, before[1], before[2], 0.0])
     u = ss.func_union(ss.func_union(region_in[0], region_in[1]), region_in[2])
@@ -142,13 +143,15 @@ def kernel_compact(
             s_avg = 0.5 * (s_old + s_new)
             de = s_avg * cell_area * dh
             rho_io[i, j, k] = rho_new
-            rho_p_io[i, j, k] = rp_new
             sigma_prev_io[i, j, k] = s_new
-            sigma_peak_io[i, j, k] = ti.max(sigma_peak_io[i, j, k], s_new)
+            if s_new > sigma_peak_io[i, j, k]:
+                sigma_peak_io[i, j, k] = s_new
             de_p = s_avg * cell_area * dh_p
             energy_io[i, j, k] += de
-            energy_plastic_io[i, j, k] += de_p
-            power_out[i, j, k] = de / dt
+            if rp_new != rp_old:              # plastic state moved (else nothing to store)
+                rho_p_io[i, j, k] = rp_new
+                energy_plastic_io[i, j, k] += de_p
+            power_out[i, j, k] = de * inv_dt
             step_e += de
             step_p += de_p
             h = m / rho_new
@@ -156,7 +159,7 @@ def kernel_compact(
             col_height += h
         surface_change_out[i, j] = base_z + col_height - surface_out[i, j]
         surface_out[i, j] = base_z + col_height
-        totals_out[None] += ti.Vector([step_e, step_e, step_p, step_e / dt])
+        totals_out[None] += ti.Vector([step_e, step_e, step_p, step_e * inv_dt])
 
 
 @ti.kernel
