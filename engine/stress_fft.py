@@ -95,6 +95,7 @@ class FFTStress:
     def __init__(self, nx: int, ny: int, spacing: float, depths: Sequence[float], nus: Sequence[float],
                  kernel: str, real_np):
         self.nx, self.ny, self.n_layers = nx, ny, len(depths)
+        self.real_np = real_np
         self.p0, self.p1 = fft_sizes(nx, ny)
         self.log2 = (int(math.log2(self.p0)), int(math.log2(self.p1)))
         self.n_pairs = (self.n_layers + 1) // 2
@@ -125,6 +126,21 @@ class FFTStress:
     def transform(self, data, n_batch: int, inverse: bool) -> None:
         for axis, log2n, tw in ((2, self.log2[1], self.twiddle[1]), (1, self.log2[0], self.twiddle[0])):
             kf.kernel_fft_lines(data, n_batch, axis, log2n, tw, inverse)
+
+    def compute_map(self, force_map: np.ndarray) -> np.ndarray:
+        """sigma (nx, ny, n_layers) of a force map (nx, ny, 3): per column the force on the soil
+        (x, y, z; a downward load has negative z), applied at the column centre."""
+        maps = np.zeros((3, self.p0, self.p1, 2))
+        maps[0, :self.nx, :self.ny, 0] = -force_map[..., 2]
+        maps[1, :self.nx, :self.ny, 0] = force_map[..., 0]
+        maps[2, :self.nx, :self.ny, 0] = force_map[..., 1]
+        self.maps.from_numpy(maps.astype(self.real_np))
+        self.transform(self.maps, 3, inverse=False)
+        kf.kernel_spectral_sum(self.maps, self.kernels, self.n_pairs, self.work)
+        self.transform(self.work, self.n_pairs, inverse=True)
+        w = self.work.to_numpy().astype(np.float64)[:, :self.nx, :self.ny, :]
+        # layer k is component k % 2 of pair k // 2
+        return np.moveaxis(w, 0, 2).reshape(self.nx, self.ny, 2 * self.n_pairs)[:, :, :self.n_layers]
 
     def compute(self, load_xy, load_force, load_count, origin, spacing, cap, region, sigma) -> None:
         """sigma of the region's cells from the terrain's load list (bilinear onto the columns)."""

@@ -12,7 +12,8 @@ nu, or the FFT path of engine.stress_fft: ``stress.method``, chosen by
 :func:`choose_stress_method` under ``auto``) + one compaction launch over the columns in
 reach.  Nothing is copied to the host.
 
-Also here: :func:`subsoil_stress`, the NumPy-in/NumPy-out public stress function.
+Also here: :func:`subsoil_stress` and :func:`subsoil_stress_map`, the NumPy-in/NumPy-out
+public stress functions (points, and a force map by FFT).
 """
 from __future__ import annotations
 
@@ -91,6 +92,36 @@ def choose_stress_method(shape, expected_loads: int, reach: float, spacing: floa
     p0, p1 = fft_sizes(nx, ny)
     fft = (3 + (nz + 1) // 2) * 0.5 * p0 * p1 * math.log2(p0 * p1) * FFT_S_PER_BUTTERFLY
     return "fft" if fft < direct else "direct"
+
+
+def subsoil_stress_map(force_map, spacing: float, depths, nu, kernel: str = "cell") -> np.ndarray:
+    """Vertical stress (Pa, compression positive) under a surface force map, by FFT.
+
+    Args:
+        force_map: (nx, ny, 3) N per square column of side ``spacing`` (m): the force on the
+            soil (x, y, z; a wheel pressing down has negative z), at the column centre.
+        depths: cell-centre depths (m, > 0) of the layers wanted.
+        nu: Froehlich concentration factor, one value or one per depth.
+        kernel: ``cell`` spreads each column's force uniformly over its square (the right
+            model for a pressure map); ``point`` puts it at the centre (direct summation).
+
+    Returns sigma_z of shape (nx, ny, len(depths)) under the column centres.  Cost is
+    O(P log P) per layer whatever the number of loaded columns (engine.stress_fft).
+    Starts a CPU f64 backend if none is running.
+    """
+    info = backend.ensure()
+    force_map = np.asarray(force_map, dtype=np.float64)
+    if force_map.ndim != 3 or force_map.shape[2] != 3:
+        raise ValueError(f"force_map must have shape (nx, ny, 3), got {force_map.shape}")
+    depths = np.atleast_1d(np.asarray(depths, dtype=np.float64))
+    if np.any(depths <= 0.0):
+        raise ValueError("every depth must be > 0")
+    nus = np.broadcast_to(np.asarray(nu, dtype=np.float64), depths.shape)
+    if np.any(nus < 1.0):
+        raise ValueError(f"nu must be >= 1, got {nu}")
+    fs = FFTStress(force_map.shape[0], force_map.shape[1], float(spacing), list(depths), list(nus), kernel,
+                   info.real_np)
+    return fs.compute_map(force_map)
 
 
 def first_yield_stress(rho0: float, rho_ks: float, c: float, cs: float, sigma_k: float,

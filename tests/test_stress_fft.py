@@ -140,3 +140,26 @@ def test_config_rejects_unknown_method():
     with pytest.raises(ConfigError) as err:
         load_scenario(Path(__file__).resolve().parent.parent / "configs" / "scenarios" / "plate_load.yaml", ["stress.method=spectral"])
     assert "stress.method" in str(err.value) and "fft" in str(err.value)
+
+
+def test_stress_map_api_matches_point_summation(ti64):
+    """The NumPy load-map function with the point kernel equals the points API on the same
+    column loads (vertical and horizontal parts, nu per depth)."""
+    from engine.terrain import subsoil_stress, subsoil_stress_map
+
+    rng = np.random.default_rng(7)
+    nx, ny, h = 12, 9, 0.05
+    fmap = np.zeros((nx, ny, 3))
+    fmap[3:8, 2:6] = rng.uniform([-20, -20, -200], [20, 20, -50], (5, 4, 3))
+    depths, nus = [0.03, 0.1, 0.25], [4.0, 4.0, 3.0]
+    sigma = subsoil_stress_map(fmap, h, depths, nus, kernel="point")
+    x, y = (np.arange(nx) + 0.5) * h, (np.arange(ny) + 0.5) * h
+    X, Y = np.meshgrid(x, y, indexing="ij")
+    loaded = np.abs(fmap).sum(axis=2) > 0
+    xy, force = np.column_stack([X[loaded], Y[loaded]]), fmap[loaded]
+    for k, (z, nu) in enumerate(zip(depths, nus)):
+        cells = np.column_stack([X.ravel(), Y.ravel(), np.full(X.size, -z)])
+        ref = subsoil_stress(xy, force, cells, nu).reshape(nx, ny)
+        assert np.abs(sigma[..., k] - ref).max() <= 1e-10 * np.abs(ref).max()
+    with pytest.raises(ValueError):
+        subsoil_stress_map(fmap[..., :2], h, depths, 4.0)
