@@ -36,6 +36,7 @@ import taichi as ti
 from kernels import stress_fft as kf
 
 NEAR_OFFSETS = 3          # |di|, |dj| <= 3: the fine quadrature
+ROW_PAD = 8               # complex numbers added to each row: no power-of-two stride
 FINE_POINTS, COARSE_POINTS = 16, 4
 
 
@@ -101,10 +102,13 @@ class FFTStress:
         self.n_pairs = (self.n_layers + 1) // 2
         tables = influence_tables(nx, ny, spacing, depths, nus, kernel)
         spectra = self._spectra(tables)
-        self.kernels = ti.Vector.field(2, float, (3 * self.n_pairs, self.p0, self.p1))
-        self.kernels.from_numpy(np.ascontiguousarray(spectra.astype(real_np)))
-        self.maps = ti.Vector.field(2, float, (3, self.p0, self.p1))
-        self.work = ti.Vector.field(2, float, (self.n_pairs, self.p0, self.p1))
+        width = self.p1 + ROW_PAD
+        self.kernels = ti.Vector.field(2, float, (3 * self.n_pairs, self.p0, width))
+        padded = np.zeros((3 * self.n_pairs, self.p0, width, 2))
+        padded[:, :, :self.p1] = spectra
+        self.kernels.from_numpy(padded.astype(real_np))
+        self.maps = ti.Vector.field(2, float, (3, self.p0, width))
+        self.work = ti.Vector.field(2, float, (self.n_pairs, self.p0, width))
         self.twiddle = []
         for p in (self.p0, self.p1):
             tw = ti.Vector.field(2, float, p // 2)
@@ -124,13 +128,14 @@ class FFTStress:
         return np.stack([packed.real, packed.imag], axis=-1)
 
     def transform(self, data, n_batch: int, inverse: bool) -> None:
-        for axis, log2n, tw in ((2, self.log2[1], self.twiddle[1]), (1, self.log2[0], self.twiddle[0])):
-            kf.kernel_fft_lines(data, n_batch, axis, log2n, tw, inverse)
+        """2-D FFT of data[0:n_batch]: along each row (P0 rows of P1), then each column (P1)."""
+        kf.kernel_fft_lines(data, n_batch, self.p0, 2, self.log2[1], self.twiddle[1], inverse)
+        kf.kernel_fft_lines(data, n_batch, self.p1, 1, self.log2[0], self.twiddle[0], inverse)
 
     def compute_map(self, force_map: np.ndarray) -> np.ndarray:
         """sigma (nx, ny, n_layers) of a force map (nx, ny, 3): per column the force on the soil
         (x, y, z; a downward load has negative z), applied at the column centre."""
-        maps = np.zeros((3, self.p0, self.p1, 2))
+        maps = np.zeros((3, self.p0, self.p1 + ROW_PAD, 2))
         maps[0, :self.nx, :self.ny, 0] = -force_map[..., 2]
         maps[1, :self.nx, :self.ny, 0] = force_map[..., 0]
         maps[2, :self.nx, :self.ny, 0] = force_map[..., 1]

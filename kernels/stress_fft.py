@@ -55,16 +55,17 @@ def func_index(b, line, pos, axis: ti.template()):
 
 
 @ti.kernel
-def kernel_fft_lines(data: ti.template(), n_batch: ti.i32, axis: ti.template(), log2n: ti.template(),
-                     twiddle: ti.template(), inverse: ti.template()):
-    """In-place FFT of every line of ``data[0:n_batch]`` along ``axis`` (unnormalised).
+def kernel_fft_lines(data: ti.template(), n_batch: ti.i32, n_lines: ti.i32, axis: ti.template(),
+                     log2n: ti.template(), twiddle: ti.template(), inverse: ti.template()):
+    """In-place FFT of lines 0..n_lines-1 of ``data[0:n_batch]`` along ``axis`` (unnormalised).
 
-    ``data`` has shape (batch, P0, P1) of (re, im); the line length along ``axis`` is
+    ``data`` has shape (batch, P0, P1 + pad) of (re, im); the line length along ``axis`` is
     2^log2n; ``twiddle[m] = exp(-2 pi i m / 2^log2n)`` for m < 2^(log2n - 1).  The inverse
-    uses the conjugate twiddles and leaves the 1/n to the caller.
+    uses the conjugate twiddles and leaves the 1/n to the caller.  (The pad makes the
+    stride of an axis-1 line not a power of two: at a stride of 2 KB every element of a
+    line fell into the same two L1 sets.)
     """
     n = 1 << log2n
-    n_lines = data.shape[3 - axis]
     for b, line in ti.ndrange(n_batch, n_lines):
         for i in range(n):
             j = func_bit_reverse(i, log2n)
@@ -96,7 +97,7 @@ def kernel_rasterize(load_xy_in: ti.template(), load_force_in: ti.template(), co
                      maps_out: ti.template()):
     """Loads -> force maps (W down, Hx, Hy) at the column centres, bilinear weights.
 
-    ``maps_out`` (3, P0, P1) of (re, im) is cleared and the forces go into the real
+    ``maps_out`` (3, P0, P1 + pad) of (re, im) is cleared and the forces go into the real
     parts.  Bilinear weights keep each load's force and its centroid; the part of a
     load outside the grid's column centres is lost (keep the wheel inside the grid).
     """
@@ -124,7 +125,7 @@ def kernel_rasterize(load_xy_in: ti.template(), load_force_in: ti.template(), co
 def kernel_spectral_sum(maps_in: ti.template(), packed_kernels_in: ti.template(), n_pairs: ti.i32,
                         out: ti.template()):
     """out[m] = sum_c G[3 m + c] F[c]: the spectra of layers 2m (real) and 2m+1 (imaginary)."""
-    for m, i, j in ti.ndrange(n_pairs, maps_in.shape[1], maps_in.shape[2]):
+    for m, i, j in ti.ndrange(n_pairs, maps_in.shape[1], maps_in.shape[2]):   # (pad columns: zeros)
         acc = ti.Vector([0.0, 0.0])
         for c in ti.static(range(3)):
             acc += func_cmul(packed_kernels_in[3 * m + c, i, j], maps_in[c, i, j])
