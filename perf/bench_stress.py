@@ -6,7 +6,8 @@ nu = 3.5 (half-integer: compile-time sqrt chain) and nu = 3.7 (general ti.pow), 
 f64, 1..N threads.  The influence cutoff is off so every pair is computed and the
 count is exact.  NumPy runs the same formula on the same inputs in the same process
 (chunked over cells, the fastest form we found: one broadcast per chunk), so the
-ratio is measured in one run on one noisy machine.
+ratio is measured in one run on one noisy machine.  Weak scaling (issue 5): nu = 4 on an
+80 x (40 threads) x 20 grid, efficiency = rate / (threads x 1-thread rate).
 
     python -m perf.bench_stress [--quick] [--threads 1 2] [--precision f32 f64]
 """
@@ -59,7 +60,7 @@ def time_taichi(grid_name, nu, threads, precision, arch, reps):
     from engine.terrain import Terrain
 
     backend.init(arch, threads, precision)
-    nx, ny, nz = GRIDS[grid_name]
+    nx, ny, nz = (int(v) for v in grid_name.split("x"))
     soil = load_soil("dry_sand")
     layer = soil.layers[0].model_dump()
     layer["froehlich_nu"] = nu
@@ -113,19 +114,33 @@ def main(threads=(1, 2), precisions=("f32", "f64"), arch="cpu", quick=False, out
                                  "pairs_per_s": pairs / sec, "pairs_per_s_per_thread": pairs / sec / th,
                                  "numpy_pairs_per_s": numpy_rate, "speedup_vs_numpy": pairs / sec / numpy_rate,
                                  "max_rel_diff_vs_numpy": err})
-    # parallel efficiency against the 1-thread run of the same case
     for r in rows:
-        base = next((b for b in rows if b["threads"] == 1 and all(b[k] == r[k] for k in ("grid", "nu", "precision"))),
-                    None)
+        r["scaling"] = "strong"
+    # weak scaling: 80 x (40 th) x 20, nu = 4, the grid grows with the threads
+    for precision in precisions:
+        for th in threads:
+            grid_name = f"80x{40 * th}x20"
+            sec, pairs, *_ = time_taichi(grid_name, 4.0, th, precision, arch, reps)
+            rows.append({"scaling": "weak", "grid": grid_name, "cells": pairs // N_LOADS, "loads": N_LOADS, "nu": 4.0,
+                         "precision": precision, "threads": th, "arch": arch, "seconds": sec,
+                         "pairs_per_s": pairs / sec, "pairs_per_s_per_thread": pairs / sec / th,
+                         "numpy_pairs_per_s": None, "speedup_vs_numpy": None, "max_rel_diff_vs_numpy": None})
+    # parallel efficiency against the 1-thread run of the same case (weak: of the same series)
+    for r in rows:
+        base = next((b for b in rows if b["threads"] == 1 and b["scaling"] == r["scaling"]
+                     and all(b[k] == r[k] for k in ("nu", "precision"))
+                     and (r["scaling"] == "weak" or b["grid"] == r["grid"])), None)
         r["parallel_efficiency"] = (r["pairs_per_s"] / base["pairs_per_s"] / r["threads"]) if base else None
-    header = f"{'grid':9s} {'prec':4s} {'nu':>4s} {'thr':>3s} {'pairs/s':>10s} {'per thread':>10s} " \
+    header = f"{'scaling':7s} {'grid':9s} {'prec':4s} {'nu':>4s} {'thr':>3s} {'pairs/s':>10s} {'per thread':>10s} " \
              f"{'numpy':>9s} {'xNumPy':>7s} {'eff':>5s} {'rel.diff':>8s}"
     lines = []
     for r in rows:
         eff = f"{r['parallel_efficiency']:.2f}" if r["parallel_efficiency"] is not None else "  -"
-        lines.append(f"{r['grid']:9s} {r['precision']:4s} {r['nu']:4.1f} {r['threads']:3d} {r['pairs_per_s']:10.3e} "
-                     f"{r['pairs_per_s_per_thread']:10.3e} {r['numpy_pairs_per_s']:9.2e} "
-                     f"{r['speedup_vs_numpy']:7.1f} {eff:>5s} {r['max_rel_diff_vs_numpy']:8.1e}")
+        numpy_part = (f"{r['numpy_pairs_per_s']:9.2e} {r['speedup_vs_numpy']:7.1f}" if r["numpy_pairs_per_s"]
+                      else f"{'-':>9s} {'-':>7s}")
+        diff = f"{r['max_rel_diff_vs_numpy']:8.1e}" if r["max_rel_diff_vs_numpy"] is not None else f"{'-':>8s}"
+        lines.append(f"{r['scaling']:7s} {r['grid']:9s} {r['precision']:4s} {r['nu']:4.1f} {r['threads']:3d} "
+                     f"{r['pairs_per_s']:10.3e} {r['pairs_per_s_per_thread']:10.3e} {numpy_part} {eff:>5s} {diff}")
     print_table(header, lines)
     return write_results(out_dir, "stress", rows)
 

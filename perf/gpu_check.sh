@@ -31,7 +31,7 @@ def row(name, value, unit):
 p = out / "bench_stress.json"
 if p.is_file():
     for r in json.loads(p.read_text())["rows"]:
-        row(f"stress {r['grid']} {r['precision']} nu {r['nu']:g}", r["pairs_per_s"], "pairs/s")
+        row(f"stress {r.get('scaling', 'strong')} {r['grid']} {r['precision']} nu {r['nu']:g}", r["pairs_per_s"], "pairs/s")
 p = out / "bench_stress_fft.json"
 if p.is_file():
     for r in json.loads(p.read_text())["rows"]:

@@ -16,11 +16,16 @@ def series(results: Path):
     f = results / "bench_stress.json"
     if f.is_file():
         rows = json.loads(f.read_text())["rows"]
-        for grid in sorted({r["grid"] for r in rows}):
-            for prec in sorted({r["precision"] for r in rows}):
-                pts = sorted((r["threads"], r["pairs_per_s"]) for r in rows
+        strong = [r for r in rows if r.get("scaling", "strong") == "strong"]
+        for grid in sorted({r["grid"] for r in strong}):
+            for prec in sorted({r["precision"] for r in strong}):
+                pts = sorted((r["threads"], r["pairs_per_s"]) for r in strong
                              if r["grid"] == grid and r["precision"] == prec and r["nu"] == 4.0)
                 out.append((f"stress {grid} {prec} nu 4 (strong)", pts))
+        for prec in sorted({r["precision"] for r in rows if r.get("scaling") == "weak"}):
+            pts = sorted((r["threads"], r["pairs_per_s"]) for r in rows
+                         if r.get("scaling") == "weak" and r["precision"] == prec)
+            out.append((f"stress 80 x 40 th x 20 {prec} nu 4 (weak)", pts))
     f = results / "bench_compaction.json"
     if f.is_file():
         rows = json.loads(f.read_text())["rows"]
