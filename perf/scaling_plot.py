@@ -52,6 +52,8 @@ def main(results=Path("perf/results")):
     results = Path(results)
     data = series(results)
     fig, ax = plt.subplots(1, 2, figsize=(11, 4), constrained_layout=True)
+    for a in ax:                      # up to 20 series: no colour repeats
+        a.set_prop_cycle(color=plt.cm.tab20.colors)
     top = 2
     for label, pts in data:
         t0, r0 = pts[0]
