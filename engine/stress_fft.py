@@ -15,7 +15,8 @@ unit downward force and to unit horizontal forces in x and y applied at one colu
 
 :class:`FFTStress` owns the device side: the kernels' spectra (two layers packed per
 complex array), the work maps and the twiddle tables; :meth:`FFTStress.compute` is a
-fixed sequence of 8 launches (kernels.stress_fft) and copies nothing to the host.
+fixed sequence of 8 launches (kernels.stress_fft) and copies nothing to the host;
+:meth:`FFTStress.compute_map` is the host-side entry for a whole force map.
 Layers may have different nu: the table holds each layer's own kernel.
 
 Limits: the kernels are built for the undeformed cell depths ((k + 1/2) h0; direct
@@ -132,6 +133,13 @@ class FFTStress:
         kf.kernel_fft_lines(data, n_batch, self.p0, 2, self.log2[1], self.twiddle[1], inverse)
         kf.kernel_fft_lines(data, n_batch, self.p1, 1, self.log2[0], self.twiddle[0], inverse)
 
+    def _convolve(self) -> None:
+        """Forward transforms of ``maps`` (overwritten), spectral sums, inverse transforms into
+        ``work``: layer k is component k % 2 of work[k // 2] (the 1/P is in the kernels)."""
+        self.transform(self.maps, 3, inverse=False)
+        kf.kernel_spectral_sum(self.maps, self.kernels, self.n_pairs, self.work)
+        self.transform(self.work, self.n_pairs, inverse=True)
+
     def compute_map(self, force_map: np.ndarray) -> np.ndarray:
         """sigma (nx, ny, n_layers) of a force map (nx, ny, 3): per column the force on the soil
         (x, y, z; a downward load has negative z), applied at the column centre."""
@@ -140,9 +148,7 @@ class FFTStress:
         maps[1, :self.nx, :self.ny, 0] = force_map[..., 0]
         maps[2, :self.nx, :self.ny, 0] = force_map[..., 1]
         self.maps.from_numpy(maps.astype(self.real_np))
-        self.transform(self.maps, 3, inverse=False)
-        kf.kernel_spectral_sum(self.maps, self.kernels, self.n_pairs, self.work)
-        self.transform(self.work, self.n_pairs, inverse=True)
+        self._convolve()
         w = self.work.to_numpy().astype(np.float64)[:, :self.nx, :self.ny, :]
         # layer k is component k % 2 of pair k // 2
         return np.moveaxis(w, 0, 2).reshape(self.nx, self.ny, 2 * self.n_pairs)[:, :, :self.n_layers]
@@ -151,7 +157,5 @@ class FFTStress:
         """sigma of the region's cells from the terrain's load list (bilinear onto the columns)."""
         kf.kernel_rasterize(load_xy, load_force, load_count, origin[0], origin[1], spacing, self.nx, self.ny,
                             self.maps)
-        self.transform(self.maps, 3, inverse=False)
-        kf.kernel_spectral_sum(self.maps, self.kernels, self.n_pairs, self.work)
-        self.transform(self.work, self.n_pairs, inverse=True)
+        self._convolve()
         kf.kernel_unpack(self.work, self.n_layers, cap, region, sigma)

@@ -199,7 +199,6 @@ class Terrain:
         self._decay_dt = None
         # direct summation or the FFT path (engine.stress_fft); auto asks the cost model
         # (auto without an expected load count: direct, which takes loads anywhere exactly)
-        self.expected_loads = expected_loads
         self.stress_method = stress.method
         if stress.method == "auto":
             self.stress_method = "direct" if expected_loads is None else choose_stress_method(
@@ -248,10 +247,7 @@ class Terrain:
 
     def update_yield(self) -> None:
         """Recompute the cached virgin-line stress of every cell from its plastic density."""
-        rp = self.rho_p.to_numpy().astype(np.float64)
-        ks_, c_ = self.rho_ks.to_numpy().astype(np.float64), self.c_index.to_numpy().astype(np.float64)
-        sk = self.sigma_k.to_numpy().astype(np.float64)
-        self.sigma_yield.from_numpy((sk * 10.0 ** ((rp - ks_) / c_)).astype(self.info.real_np))
+        kc.kernel_update_yield(self.rho_ks, self.c_index, self.sigma_k, self.rho_p, self.sigma_yield)
 
     def set_loads(self, xy: np.ndarray, force: np.ndarray) -> None:
         """Host-side load list (K, 2) m and (K, 3) N (force on the soil, down = -z)."""

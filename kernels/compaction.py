@@ -163,6 +163,15 @@ def kernel_compact(
 
 
 @ti.kernel
+def kernel_update_yield(rho_ks_in: ti.template(), c_index_in: ti.template(), sigma_k_in: ti.template(),
+                        rho_p_in: ti.template(), yield_out: ti.template()):
+    """The yield cache of every cell: the stress at which the virgin line reaches its plastic
+    density (kernel_compact keeps it up to date for the cells it changes)."""
+    for i, j, k in rho_p_in:
+        yield_out[i, j, k] = func_virgin_stress(rho_p_in[i, j, k], rho_ks_in[k], c_index_in[k], sigma_k_in[k])
+
+
+@ti.kernel
 def kernel_reset_depths(mass_in: ti.template(), rho_in: ti.template(), depth_out: ti.template(),
                         surface_out: ti.template(), base_z: float):
     """Depths of cell centres and column surfaces from the current densities."""

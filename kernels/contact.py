@@ -39,6 +39,8 @@ the wheel plane.  Only the outer sidewall bulldozes, and it is zero at zero slip
 """
 import taichi as ti
 
+from kernels.grid import func_bilinear, func_corner_weight
+
 C_K = 0            # k_c / b + k_phi
 C_N = 1
 C_K0 = 2           # Wong unloading modulus k_u = k0 + A_u z_u
@@ -75,19 +77,13 @@ def func_column(x, y, prm, nx: ti.i32, ny: ti.i32):
 def func_surface_height(x, y, prm, surface):
     """Bilinear surface height between column centres; 0 (undisturbed) off the grid."""
     nx, ny = surface.shape[0], surface.shape[1]
-    fx = (x - prm[C_ORIGIN_X]) / prm[C_DX] - 0.5
-    fy = (y - prm[C_ORIGIN_Y]) / prm[C_DX] - 0.5
-    i0 = ti.cast(ti.floor(fx), ti.i32)
-    j0 = ti.cast(ti.floor(fy), ti.i32)
-    tx = fx - i0
-    ty = fy - j0
+    i0, j0, tx, ty = func_bilinear(x, y, prm[C_ORIGIN_X], prm[C_ORIGIN_Y], prm[C_DX])
     h = 0.0
     for a, b in ti.static(ti.ndrange(2, 2)):
         i = i0 + a
         j = j0 + b
-        w = (tx if a == 1 else 1.0 - tx) * (ty if b == 1 else 1.0 - ty)
         if 0 <= i < nx and 0 <= j < ny:
-            h += w * surface[i, j]
+            h += func_corner_weight(tx, ty, a, b) * surface[i, j]
     return h
 
 

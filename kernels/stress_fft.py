@@ -27,6 +27,7 @@ This module holds Taichi kernels and funcs only; it never imports ``engine``.
 """
 import taichi as ti
 
+from kernels.grid import func_bilinear, func_corner_weight
 from kernels.subsoil_stress import func_union
 
 
@@ -105,17 +106,12 @@ def kernel_rasterize(load_xy_in: ti.template(), load_force_in: ti.template(), co
         maps_out[c, i, j] = ti.Vector([0.0, 0.0])
     for k in range(count_in[None]):
         f = load_force_in[k]
-        fx = (load_xy_in[k][0] - origin_x) / spacing - 0.5
-        fy = (load_xy_in[k][1] - origin_y) / spacing - 0.5
-        i0 = ti.cast(ti.floor(fx), ti.i32)
-        j0 = ti.cast(ti.floor(fy), ti.i32)
-        wx = fx - i0
-        wy = fy - j0
+        i0, j0, tx, ty = func_bilinear(load_xy_in[k][0], load_xy_in[k][1], origin_x, origin_y, spacing)
         for di, dj in ti.static(ti.ndrange(2, 2)):
             i = i0 + di
             j = j0 + dj
             if 0 <= i < nx and 0 <= j < ny:
-                w = (wx if di == 1 else 1.0 - wx) * (wy if dj == 1 else 1.0 - wy)
+                w = func_corner_weight(tx, ty, di, dj)
                 maps_out[0, i, j][0] += -w * f[2]
                 maps_out[1, i, j][0] += w * f[0]
                 maps_out[2, i, j][0] += w * f[1]

@@ -84,6 +84,12 @@ def func_project(Ec, Ey, Er, w):
 
 
 @ti.func
+def func_world(Ec, Ey, Er, w):
+    """World vector of local components w = (c, y, r) (the inverse of func_project)."""
+    return w[0] * Ec + w[1] * Ey + w[2] * Er
+
+
+@ti.func
 def func_rodrigues(phi):
     ang = phi.norm()
     M = ti.Matrix.identity(float, 3)
@@ -203,14 +209,12 @@ def func_implicit_local_damping(nm: ti.i32, dt, Xs, Vs, Ws, Rs, prm, node_mass, 
         uB_new = (mB * uB + e * mL * uL / aL + e * mR * uR / aR) / (b - e * e / aL - e * e / aR)
         uL_new = (mL * uL + e * uB_new) / aL
         uR_new = (mR * uR + e * uB_new) / aR
-        dL, dR, dB = uL_new - uL, uR_new - uR, uB_new - uB
-        vel[L] += dL[0] * Ec + dL[1] * Ey + dL[2] * Er
-        vel[Rn] += dR[0] * Ec + dR[1] * Ey + dR[2] * Er
-        vel[B] += dB[0] * Ec + dB[1] * Ey + dB[2] * Er
-        fL = c_rim * uL_new           # the rim dampers pull the rim along the nodes' rates
-        fR = c_rim * uR_new
-        fLw = fL[0] * Ec + fL[1] * Ey + fL[2] * Er
-        fRw = fR[0] * Ec + fR[1] * Ey + fR[2] * Er
+        vel[L] += func_world(Ec, Ey, Er, uL_new - uL)
+        vel[Rn] += func_world(Ec, Ey, Er, uR_new - uR)
+        vel[B] += func_world(Ec, Ey, Er, uB_new - uB)
+        # the rim dampers pull the rim along the nodes' rates
+        fLw = func_world(Ec, Ey, Er, c_rim * uL_new)
+        fRw = func_world(Ec, Ey, Er, c_rim * uR_new)
         F += fLw + fRw
         T += relL.cross(fLw) + relR.cross(fRw)
     return F, T
@@ -252,7 +256,8 @@ def kernel_tire_substeps(
         Xs, Vs, Ws, Rs = X[None], V[None], W[None], R[None]
         g = gravity[None]
         n_nodes = 3 * nm
-        func_world_axes(n_nodes, Rs, ec, er, axis_c, axis_r)
+        if ti.static(not rigid or ground == GROUND_SOIL):      # the elements and the soil use them
+            func_world_axes(n_nodes, Rs, ec, er, axis_c, axis_r)
         if ti.static(not rigid):       # a rigid wheel's nodes were placed at the end of the last step
             func_deformations(nm, Xs, Vs, Ws, Rs, pos, vel, u, ec, er, axis_c, axis_r, d, dd)
             func_element_forces(nm, Rs, prm[None], axis_c, axis_r, d, dd, f_elem, False)
@@ -282,9 +287,9 @@ def kernel_tire_substeps(
                 a_loc = func_project(Ec, Ey, Er, acc)
                 D = func_ring_self_damping(prm[None])
                 dv = dt * a_loc * m / (m + dt * D)
-                vel[n] += dv[0] * Ec + dv[1] * Ey + dv[2] * Er
+                vel[n] += func_world(Ec, Ey, Er, dv)
                 # the rim takes the reaction of the element force the node actually felt
-                fe_eff = fe - (D[0] * dv[0] * Ec + D[1] * dv[1] * Ey + D[2] * dv[2] * Er)
+                fe_eff = fe - func_world(Ec, Ey, Er, D * dv)
                 F -= fe_eff
                 T -= rel.cross(fe_eff)
         if ti.static(not rigid):
