@@ -298,10 +298,12 @@ def cmd_bench(args) -> int:
     from perf import bench_compaction, bench_rolling, bench_stress, bench_stress_fft, bench_tire, scaling_plot
 
     cases = ["stress", "fft", "compaction", "tire", "rolling"] if args.case == "all" else [args.case]
+    # the FFT and rolling cases are defined in f32 (the speed targets); f64 only if asked alone
+    f32_cases = [p for p in args.precision if p == "f32"] or args.precision
     for case in cases:
         if case == "fft":
-            bench_stress_fft.main(threads=args.threads, precisions=[p for p in args.precision if p == "f32"] or
-                                  args.precision, arch=args.arch, quick=args.quick, out_dir=args.out)
+            bench_stress_fft.main(threads=args.threads, precisions=f32_cases, arch=args.arch, quick=args.quick,
+                                  out_dir=args.out)
         elif case == "stress":
             bench_stress.main(threads=args.threads, precisions=args.precision, arch=args.arch, quick=args.quick,
                               out_dir=args.out)
@@ -312,9 +314,8 @@ def cmd_bench(args) -> int:
             bench_tire.main(nms=args.nm, precisions=args.precision, steps=5000 if args.quick else 20000,
                             out_dir=args.out, arch=args.arch)
         else:
-            bench_rolling.main(threads=args.threads, precisions=[p for p in args.precision if p == "f32"] or
-                               args.precision, arch=args.arch, seconds=0.5 if args.quick else args.seconds,
-                               out_dir=args.out)
+            bench_rolling.main(threads=args.threads, precisions=f32_cases, arch=args.arch,
+                               seconds=0.5 if args.quick else args.seconds, out_dir=args.out)
     if len(args.threads) > 1:
         scaling_plot.main(args.out)
     return 0

@@ -23,18 +23,17 @@ from kernels import tire_dynamics as kt
 G = 9.80665
 
 
-def drive_frame(drv: Drivers) -> np.ndarray:
-    """Rim orientation (columns: heading, spin axis, up-ish) for slip angle and camber."""
-    psi, gamma = -math.radians(drv.slip_angle_deg), math.radians(drv.camber_deg)
-    rz = np.array([[math.cos(psi), -math.sin(psi), 0.0], [math.sin(psi), math.cos(psi), 0.0], [0.0, 0.0, 1.0]])
-    rx = np.array([[1.0, 0.0, 0.0], [0.0, math.cos(gamma), -math.sin(gamma)], [0.0, math.sin(gamma), math.cos(gamma)]])
-    return rz @ rx
-
-
 def heading_frame(drv: Drivers) -> np.ndarray:
     """Heading frame without camber: x along the wheel heading, z up (the force axes)."""
     psi = -math.radians(drv.slip_angle_deg)
     return np.array([[math.cos(psi), -math.sin(psi), 0.0], [math.sin(psi), math.cos(psi), 0.0], [0.0, 0.0, 1.0]])
+
+
+def drive_frame(drv: Drivers) -> np.ndarray:
+    """Rim orientation (columns: heading, spin axis, up-ish): the heading frame tilted by camber."""
+    gamma = math.radians(drv.camber_deg)
+    rx = np.array([[1.0, 0.0, 0.0], [0.0, math.cos(gamma), -math.sin(gamma)], [0.0, math.sin(gamma), math.cos(gamma)]])
+    return heading_frame(drv) @ rx
 
 
 def rolling_radius(drv: Drivers, spec: TireSpec) -> float:

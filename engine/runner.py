@@ -49,36 +49,36 @@ def run_scenario(path, overrides: Optional[List[str]] = None, out: Optional[Path
         check_static_dt(sc, str(path))
     info = backend.init(sc.run.arch, sc.run.threads, sc.run.precision)
     run_dir = RunDirectory(out if out is not None else default_out_dir(sc.kind))
+    extra_npz = {}              # more .npz files beside fields.npz
     if sc.kind == "plate_load":
-        from engine.plate import TIMESERIES_COLUMNS, run_plate
+        from engine.plate import TIMESERIES_COLUMNS as columns
+        from engine.plate import run_plate
 
         res = run_plate(sc, quiet=quiet)
-        summary = res["summary"]
-        run_dir.write_yaml("config.yaml", resolved)
-        run_dir.write_csv("timeseries.csv", TIMESERIES_COLUMNS, res["timeseries"])
-        run_dir.write_npz("fields.npz", res["fields"][0])
-        for k, extra in enumerate(res["fields"][1:], start=1):
-            run_dir.write_npz(f"fields_plate{k}.npz", extra)
+        fields = res["fields"][0]
+        extra_npz = {f"fields_plate{k}.npz": f for k, f in enumerate(res["fields"][1:], start=1)}
     elif sc.kind == "static_load":
-        from engine.tire import STATIC_COLUMNS, run_static_load
+        from engine.tire import STATIC_COLUMNS as columns
+        from engine.tire import run_static_load
 
         res = run_static_load(sc, str(path))
-        summary = res["summary"]
-        run_dir.write_yaml("config.yaml", resolved)
-        run_dir.write_csv("timeseries.csv", STATIC_COLUMNS, res["timeseries"])
-        run_dir.write_npz("fields.npz", res["fields"])
+        fields = res["fields"]
     elif sc.kind == "wheel":
-        from engine.simulation import WHEEL_COLUMNS, run_wheel
+        from engine.simulation import WHEEL_COLUMNS as columns
+        from engine.simulation import run_wheel
 
         res = run_wheel(sc, str(path), quiet=quiet)
-        summary = res["summary"]
-        run_dir.write_yaml("config.yaml", resolved)
-        run_dir.write_csv("timeseries.csv", WHEEL_COLUMNS, res["timeseries"])
-        run_dir.write_npz("fields.npz", res["fields"])
+        fields = res["fields"]
         if res["snapshots"]:
-            run_dir.write_npz("contact_snapshots.npz", snapshot_arrays(res["snapshots"]))
+            extra_npz = {"contact_snapshots.npz": snapshot_arrays(res["snapshots"])}
     else:  # pragma: no cover - guarded by config validation
         raise ValueError(sc.kind)
+    summary = res["summary"]
+    run_dir.write_yaml("config.yaml", resolved)
+    run_dir.write_csv("timeseries.csv", columns, res["timeseries"])
+    run_dir.write_npz("fields.npz", fields)
+    for name, arrays in extra_npz.items():
+        run_dir.write_npz(name, arrays)
     run_dir.write_json("summary.json", summary)
     meta = meta_record(info, res["sim_time_s"], res["wall_time_s"], sc.kind, {"steps": res["n_steps"]})
     run_dir.write_json("meta.json", meta)

@@ -29,7 +29,7 @@ from engine.drivers import apply_drivers, drive_frame, heading_frame, rolling_ra
 from engine.outputs import Recorder
 from engine.progress import Progress
 from engine.terrain import Terrain
-from engine.tire import Tire, stable_time_step
+from engine.tire import Tire, refuse_dt_above_limit, stable_time_step
 from kernels import contact as kc
 from kernels import diagnostics as kd
 from kernels import tire_dynamics as kt
@@ -66,10 +66,7 @@ def tire_time_step(sc: WheelScenario, source: str = "<scenario>") -> Dict:
         # (arc / V) and the shear build-up in it instead: 2e-4 s is < 1/20 of it below 5 m/s
         default = min(default, RIGID_WHEEL_DT_S)
     dt = sc.tire_dt_s if sc.tire_dt_s is not None else default
-    if dt > limit:
-        raise ConfigError(f"{source}: tire_dt_s: {dt:.4g} s is above the stability limit of tire "
-                          f"{sc.tire.name} with {sc.tire.masses_per_plane} masses per plane "
-                          f"(expected <= {limit:.4g} s)")
+    refuse_dt_above_limit(source, "tire_dt_s", dt, sc.tire, limit)
     n_sub = max(1, int(round(sc.coupling.terrain_dt_s / dt)))
     return {"dt": dt, "limit": limit, "n_sub": n_sub, "terrain_dt": n_sub * dt}
 
@@ -85,7 +82,7 @@ class WheelRun:
         n_nodes = self.tire.pos.shape[0]          # at most one load per tire node
         self.terrain = Terrain(sc.terrain, sc.soil, sc.stress, max_loads=max(8192, n_nodes), expected_loads=n_nodes)
         feedback = sc.coupling.terrain and sc.coupling.terrain_feedback
-        self.contact = SoilContact(sc.tire, self.tire.pos.shape[0], sc.soil, sc.contact, sc.terrain,
+        self.contact = SoilContact(sc.tire, n_nodes, sc.soil, sc.contact, sc.terrain,
                                    surface=self.terrain.surface if feedback else None)
         self.tire.attach_soil(self.contact)
         if sc.terrain_state:

@@ -331,14 +331,20 @@ def static_load(tire: Tire, load_n: float, max_time_s: float = 3.0, tol_m: float
 STATIC_COLUMNS = ["load_n", "deflection_m", "contact_length_m", "ground_reaction_n", "nodes_in_contact"]
 
 
+def refuse_dt_above_limit(source: str, key: str, dt: float, spec: TireSpec, limit: float) -> None:
+    """ConfigError naming the file, the key and the limit when ``dt`` exceeds the tire's limit."""
+    if dt > limit:
+        from engine.config import ConfigError
+
+        raise ConfigError(f"{source}: {key}: {dt:.4g} s is above the stability limit of tire {spec.name} "
+                          f"with {spec.masses_per_plane} masses per plane (expected <= {limit:.4g} s)")
+
+
 def check_static_dt(sc, source: str = "<scenario>") -> float:
     """The tire's stability limit on the scenario's ground; a larger ``dt_s`` is a ConfigError."""
-    from engine.config import ConfigError
-
     limit = stable_time_step(sc.tire, sc.ground)
-    if sc.dt_s is not None and sc.dt_s > limit:
-        raise ConfigError(f"{source}: dt_s: {sc.dt_s:.4g} s is above the stability limit of tire {sc.tire.name} "
-                          f"with {sc.tire.masses_per_plane} masses per plane (expected <= {limit:.4g} s)")
+    if sc.dt_s is not None:
+        refuse_dt_above_limit(source, "dt_s", sc.dt_s, sc.tire, limit)
     return limit
 
 
@@ -358,8 +364,7 @@ def run_static_load(sc, source: str = "<scenario>") -> Dict:
         loads.append(r)
         fields[f"deformed_{k}"] = st["pos"] - np.array([st["X"][0], st["X"][1], 0.0])
         fields[f"contact_force_{k}"] = st["f_contact"]
-    n = tire.n_nodes
-    fields["node_plane"] = np.arange(n) // (n // 3 if not tire.rigid else sc.tire.masses_per_plane)
+    fields["node_plane"] = np.arange(tire.n_nodes) // sc.tire.masses_per_plane    # plane (or row across)
     defl = np.array([r["deflection_m"] for r in loads])
     loads_arr = np.array(sc.loads_n, float)
     fit = np.polyfit(defl, loads_arr, 1) if len(loads_arr) > 1 else [loads_arr[0] / defl[0], 0.0]
