@@ -17,7 +17,7 @@ import math
 import time
 from pathlib import Path
 
-from perf.common import print_table, standard_parser, write_results
+from perf.common import best_time, print_table, standard_parser, write_results
 
 import numpy as np
 
@@ -71,13 +71,7 @@ def time_taichi(grid_name, nu, threads, precision, arch, reps):
     terrain.set_loads(xy, force)
     terrain.compute_stress()                  # compile
     backend.sync()
-    best = math.inf
-    for _ in range(3):
-        t0 = time.perf_counter()
-        for _ in range(reps):
-            terrain.compute_stress()
-        backend.sync()
-        best = min(best, (time.perf_counter() - t0) / reps)
+    best = best_time(lambda: [terrain.compute_stress() for _ in range(reps)]) / reps
     x, y = terrain.column_centres()
     depth = terrain.depth.to_numpy().astype(np.float64)
     X, Y = np.meshgrid(x, y, indexing="ij")

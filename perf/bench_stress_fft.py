@@ -17,13 +17,11 @@ engine.terrain.choose_stress_method picks and whether that was the faster one.
 """
 from __future__ import annotations
 
-import math
-import time
 from pathlib import Path
 
 import numpy as np
 
-from perf.common import print_table, standard_parser, write_results
+from perf.common import best_time, print_table, standard_parser, write_results
 
 GRID = dict(length_m=4.0, width_m=2.0, spacing_m=0.02, depth_m=0.5, cells_per_column=25)
 PRESSURE_PA = np.array([30e3, 10e3, -100e3])       # force on the soil per unit area (x, y, z)
@@ -43,17 +41,9 @@ def load_map(case: str, x: np.ndarray, y: np.ndarray) -> np.ndarray:
 
 
 def time_call(fn, reps):
-    from engine import backend
-
+    """Best of ``reps`` calls after one that compiles."""
     fn()
-    backend.sync()
-    best = math.inf
-    for _ in range(reps):
-        t0 = time.perf_counter()
-        fn()
-        backend.sync()
-        best = min(best, time.perf_counter() - t0)
-    return best
+    return best_time(fn, reps)
 
 
 def run_case(threads, precision, arch, cases, reps):

@@ -12,11 +12,9 @@ sub-step / dt = wall/sim of the tire alone.
 from __future__ import annotations
 
 import argparse
-import math
-import time
 from pathlib import Path
 
-from perf.common import print_table, write_results
+from perf.common import best_time, print_table, write_results
 
 
 def time_case(nm: int, precision: str, contact: bool, steps: int, threads: int = 1, arch: str = "cpu"):
@@ -45,12 +43,7 @@ def time_case(nm: int, precision: str, contact: bool, steps: int, threads: int =
         tire.place(height=2.0, velocity=(1.0, 0.0, 0.0))
     tire.step(100, dt, ground=contact)          # compile
     backend.sync()
-    best = math.inf
-    for _ in range(3):
-        t0 = time.perf_counter()
-        tire.step(steps, dt, ground=contact)
-        backend.sync()
-        best = min(best, (time.perf_counter() - t0) / steps)
+    best = best_time(lambda: tire.step(steps, dt, ground=contact)) / steps
     n_contact = int((tire.soil_contact.pressure.to_numpy() > 0).sum()) if contact else 0
     return {"nm": nm, "nodes": 3 * nm, "precision": precision, "contact": contact, "threads": threads,
             "arch": arch, "us_per_substep": best * 1e6, "stable_dt_s": limit, "run_dt_s": dt,

@@ -23,6 +23,23 @@ def write_results(out_dir, name: str, rows: List[Dict], extra: Dict = None) -> D
     return rec
 
 
+def best_time(fn, repeats: int = 3) -> float:
+    """Shortest wall time (s) of ``repeats`` calls of ``fn``, each ended by a device sync.
+    Warm up (compile) before: the first call of a kernel includes its compilation."""
+    import math
+    import time
+
+    from engine import backend
+
+    best = math.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        backend.sync()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
 def print_table(header: str, lines: List[str]) -> None:
     print(header)
     print("-" * len(header))

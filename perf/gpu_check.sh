@@ -25,23 +25,21 @@ python - "$OUT" <<'PY'
 import json, sys
 from pathlib import Path
 out = Path(sys.argv[1])
+# (benchmark, row label, value key, unit): one line per result row
+TABLE = [
+    ("stress", lambda r: f"stress {r.get('scaling', 'strong')} {r['grid']} {r['precision']} nu {r['nu']:g}",
+     "pairs_per_s", "pairs/s"),
+    ("stress_fft", lambda r: f"stress fft/direct speedup, {r['case']} ({r['loads']} loads)", "speedup", "x"),
+    ("compaction", lambda r: f"compaction {r['scaling']} {r['grid']} {r['precision']}", "cells_per_s", "cells/s"),
+    ("tire", lambda r: f"tire Nm {r['nm']} {r['precision']} {'on soil' if r['contact'] else 'free'}",
+     "us_per_substep", "us/sub-step"),
+    ("rolling", lambda r: f"{r.get('case', 'reference')} rolling run {r['precision']} (cuda)", "wall_per_sim",
+     "wall/sim"),
+]
 print(f"{'case':44s} {'value':>12s} unit")
-def row(name, value, unit):
-    print(f"{name:44s} {value:12.4g} {unit}")
-p = out / "bench_stress.json"
-if p.is_file():
-    for r in json.loads(p.read_text())["rows"]:
-        row(f"stress {r.get('scaling', 'strong')} {r['grid']} {r['precision']} nu {r['nu']:g}", r["pairs_per_s"], "pairs/s")
-p = out / "bench_stress_fft.json"
-if p.is_file():
-    for r in json.loads(p.read_text())["rows"]:
-        row(f"stress fft/direct speedup, {r['case']} ({r['loads']} loads)", r["speedup"], "x")
-p = out / "bench_compaction.json"
-if p.is_file():
-    for r in json.loads(p.read_text())["rows"]:
-        row(f"compaction {r['scaling']} {r['grid']} {r['precision']}", r["cells_per_s"], "cells/s")
-p = out / "bench_rolling.json"
-if p.is_file():
-    for r in json.loads(p.read_text())["rows"]:
-        row(f"{r.get('case', 'reference')} rolling run {r['precision']} (cuda)", r["wall_per_sim"], "wall/sim")
+for name, label, key, unit in TABLE:
+    p = out / f"bench_{name}.json"
+    if p.is_file():
+        for r in json.loads(p.read_text())["rows"]:
+            print(f"{label(r):44s} {r[key]:12.4g} {unit}")
 PY
