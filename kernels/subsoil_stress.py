@@ -176,9 +176,10 @@ def kernel_stress_grid(
     (at the last update: set back to zero); every other cell already holds zero.  Each
     column sums ``lanes`` cells at a time as one vector (static, see depth_lanes), so
     the horizontal part of every load-cell pair is computed once per column block and
-    the depth lanes vectorise.  A
-    block is skipped when the column lies beyond the reach of its deepest cell; cells of
-    a computed block that are beyond their own reach get their (small) true value.
+    the depth lanes vectorise.  A block is skipped when the column lies beyond the reach
+    of its deepest cell, and a cell beyond its own reach (the column's distance from the
+    loads' box above ``cutoff_f`` x its depth) is set to zero as if its block had been
+    skipped.
     ``depth_in[i, j, k]`` is the depth of the cell centre below its column's surface.
     Column (i, j) has its centre at ``origin + (i + 1/2, j + 1/2) * spacing``.
     ``cap_in[None] > 0`` caps the compressive stress at that value (seed 004 caps it at
@@ -198,10 +199,14 @@ def kernel_stress_grid(
         k0 = k_begin + blk * lanes
         z = ti.Vector([depth_in[i, j, ti.min(k0 + l, k_end - 1)] for l in ti.static(range(lanes))])
         s = z * 0.0
-        if n_loads > 0 and ox * ox + oy * oy <= (cutoff_f * z.max()) ** 2:
+        off2 = ox * ox + oy * oy
+        if n_loads > 0 and off2 <= (cutoff_f * z.max()) ** 2:
             s = func_sum_loads(x, y, z, nu, q, load_xy_in, load_force_in, n_loads)
             if cap > 0.0:
                 s = ti.min(s, cap)
         for l in ti.static(range(lanes)):
             if k0 + l < k_end:
-                sigma_out[i, j, k0 + l] = s[l]
+                # beyond its own depth's reach a cell is zero like the skipped blocks, so the
+                # cutoff does not depend on how the cells are blocked, and compaction can
+                # pass the cell by (it is quiet at zero stress)
+                sigma_out[i, j, k0 + l] = s[l] if off2 <= (cutoff_f * z[l]) ** 2 else 0.0

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from engine.terrain import subsoil_stress
+from kernels.subsoil_stress import cutoff_factor
 
 
 def plane(z, half, h):
@@ -139,6 +140,13 @@ def test_grid_kernel_matches_point_api_and_cutoff_bound(ti64):
     s_cut = cut.sigma.to_numpy()
     skipped = s_cut == 0.0
     assert skipped.any() and (~skipped).any()
+    # the reach is per cell: zero exactly where the column is farther from the loads' box
+    # than cutoff_factor x the cell's depth, the full sum everywhere else
+    off_x = np.maximum(0.0, np.maximum(xy[:, 0].min() - X, X - xy[:, 0].max()))
+    off_y = np.maximum(0.0, np.maximum(xy[:, 1].min() - Y, Y - xy[:, 1].max()))
+    beyond = np.hypot(off_x, off_y)[..., None] > cutoff_factor(4.0, eps) * depth
+    assert np.array_equal(skipped, beyond)
+    assert np.allclose(s_cut[~beyond], s_full[~beyond], rtol=1e-12, atol=1e-9)
     # every skipped cell is bounded by eps times the sum of the loads' axis values at its depth
     axis_sum = 4.0 * (-force[:, 2]).sum() / (2 * math.pi * depth ** 2)
     assert np.all(np.abs(s_full - s_cut) <= eps * axis_sum + 1e-9)
