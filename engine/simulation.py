@@ -74,11 +74,12 @@ def tire_time_step(sc: WheelScenario, source: str = "<scenario>") -> Dict:
 class WheelRun:
     """Tire + terrain + contact of a ``kind: wheel`` scenario, stepped phase by phase."""
 
-    def __init__(self, sc: WheelScenario, source: str = "<scenario>", quiet: bool = True):
+    def __init__(self, sc: WheelScenario, source: str = "<scenario>", quiet: bool = True,
+                 step_kernel: str = "auto"):
         self.info = backend.ensure()
         self.sc = sc
         self.steps = tire_time_step(sc, source)
-        self.tire = Tire(sc.tire, ground=None)
+        self.tire = Tire(sc.tire, ground=None, step_kernel=step_kernel)
         n_nodes = self.tire.pos.shape[0]          # at most one load per tire node
         self.terrain = Terrain(sc.terrain, sc.soil, sc.stress, max_loads=max(8192, n_nodes), expected_loads=n_nodes)
         feedback = sc.coupling.terrain and sc.coupling.terrain_feedback

@@ -121,9 +121,16 @@ class Tire:
     """
 
     def __init__(self, spec: TireSpec, ground: Optional[GroundContact] = GroundContact(),
-                 global_damping: float = 0.0):
+                 global_damping: float = 0.0, step_kernel: str = "auto"):
         self.info = backend.ensure()
         self.generation = self.info.generation
+        # the sub-steps: one CPU thread (serial) or one GPU block (kernels.tire_dynamics
+        # kernel_tire_substeps_block, CUDA only); auto takes the block on CUDA
+        if step_kernel not in ("auto", "serial", "block"):
+            raise ValueError(f"step_kernel must be auto, serial or block, not {step_kernel!r}")
+        if step_kernel == "block" and self.info.arch != "cuda":
+            raise ValueError("step_kernel 'block' needs arch=cuda (block barriers and shared memory)")
+        self.block_step = step_kernel == "block" or (step_kernel == "auto" and self.info.arch == "cuda")
         self.spec = spec
         self.rigid = spec.model == "rigid"
         u, ec, er, mass = node_geometry(spec)
@@ -246,12 +253,13 @@ class Tire:
     def step(self, n_sub: int, dt: float, ground: bool = True) -> None:
         """Advance ``n_sub`` sub-steps of ``dt`` in one launch; ``ground`` False: free flight."""
         backend.require_generation(self.generation, "Tire")
-        kt.kernel_tire_substeps(int(n_sub), float(dt), self.nm_kernel, self.rigid, self.ground_mode(ground),
-                                self.soil_contact, self.soil_contact.law, self.prm,
-                                self.node_mass, self.u, self.ec, self.er, self.rim_mass, self.inertia,
-                                self.gravity, self.rim_force, self.rim_torque, self.dof_held, self.dof_target,
-                                self.drive_frame, self.X, self.V, self.W, self.R, self.pos, self.vel, self.d,
-                                self.dd, self.axis_c, self.axis_r, self.f_elem, self.f_contact, self.contact_total)
+        kernel = kt.kernel_tire_substeps_block if self.block_step else kt.kernel_tire_substeps
+        kernel(int(n_sub), float(dt), self.nm_kernel, self.rigid, self.ground_mode(ground),
+               self.soil_contact, self.soil_contact.law, self.prm,
+               self.node_mass, self.u, self.ec, self.er, self.rim_mass, self.inertia,
+               self.gravity, self.rim_force, self.rim_torque, self.dof_held, self.dof_target,
+               self.drive_frame, self.X, self.V, self.W, self.R, self.pos, self.vel, self.d,
+               self.dd, self.axis_c, self.axis_r, self.f_elem, self.f_contact, self.contact_total)
 
     def energy(self, dt: float = 0.0, ground: bool = True) -> Dict[str, float]:
         """Kinetic, elastic and ground-penalty energy (J); pass the run's ``dt`` to measure

@@ -88,8 +88,14 @@ def func_surface_height(x, y, prm, surface):
 
 
 @ti.func
-def func_soil_force(n: ti.i32, p, v, Ec, Ey, Er, dt, soil: ti.template(), law: ti.template()):
-    """Force of the soil on node n (world); records the reaction for the terrain."""
+def func_soil_force(n: ti.i32, p, v, Ec, Ey, Er, dt, soil: ti.template(), law: ti.template(),
+                    nodes_parallel: ti.template()):
+    """Force of the soil on node n (world); records the reaction for the terrain.
+
+    ``nodes_parallel`` (static): the nodes run in parallel (a GPU block), so the columns'
+    sinkage memory and the interval's peak pressure are updated atomically; the serial
+    CPU step does without (a float atomic there costs more than the node's whole contact).
+    """
     prm = soil.prm[None]
     nx, ny = soil.lowest.shape[0], soil.lowest.shape[1]
     sigma = 0.0
@@ -121,7 +127,10 @@ def func_soil_force(n: ti.i32, p, v, Ec, Ey, Er, dt, soil: ti.template(), law: t
                 if 0 <= i < nx:
                     for jj in range(j_lo, ti.max(j_lo, j_hi) + 1):
                         if jj < ny:
-                            soil.lowest[i, jj] = ti.min(soil.lowest[i, jj], p[2])
+                            if ti.static(nodes_parallel):
+                                ti.atomic_min(soil.lowest[i, jj], p[2])
+                            else:
+                                soil.lowest[i, jj] = ti.min(soil.lowest[i, jj], p[2])
             else:                                       # Wong's unloading / reloading line
                 k_u = prm[C_K0] + prm[C_AU] * z_u
                 if k_u > 0.0 and prm[C_PLASTIC] == 0.0:
@@ -154,7 +163,10 @@ def func_soil_force(n: ti.i32, p, v, Ec, Ey, Er, dt, soil: ti.template(), law: t
         w = ti.abs(f[2]) + 1e-30
         soil.acc_xy[n] += w * ti.Vector([p[0], p[1]])
         soil.acc_weight[n] += w
-        soil.acc_pressure_max[None] = ti.max(soil.acc_pressure_max[None], sigma)
+        if ti.static(nodes_parallel):
+            ti.atomic_max(soil.acc_pressure_max[None], sigma)
+        else:
+            soil.acc_pressure_max[None] = ti.max(soil.acc_pressure_max[None], sigma)
     else:
         soil.shear_disp[n] = ti.Vector([0.0, 0.0])
     soil.pressure[n] = sigma

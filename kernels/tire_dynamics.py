@@ -62,13 +62,17 @@ GROUND_SOIL = 2
 
 
 @ti.func
+def func_node_world_axes(n, R, ec, er, axis_c, axis_r):
+    """World-frame circumferential and radial axes of node n, once per sub-step: the
+    elements, the dampers and the contact all use them."""
+    axis_c[n] = R @ ec[n]
+    axis_r[n] = R @ er[n]
+
+
+@ti.func
 def func_world_axes(n_nodes, R, ec, er, axis_c, axis_r):
-    """World-frame circumferential and radial axes of every node, once per sub-step: the
-    elements, the dampers and the contact all use them (they were recomputed up to seven
-    times per node and sub-step)."""
     for n in range(n_nodes):
-        axis_c[n] = R @ ec[n]
-        axis_r[n] = R @ er[n]
+        func_node_world_axes(n, R, ec, er, axis_c, axis_r)
 
 
 @ti.func
@@ -110,13 +114,19 @@ def func_orthonormalize(R):
 
 
 @ti.func
+def func_node_deformation(n, X, V, W, R, pos, vel, u, ec, er, axis_c, axis_r, d_out, dd_out):
+    """Node n's local deformation d and its rate dd (module docstring)."""
+    rel = pos[n] - X
+    Ec, Ey, Er = func_axes(R, axis_c, axis_r, n)
+    rest = ti.Vector([u[n].dot(ec[n]), u[n][1], u[n].dot(er[n])])     # in the rim frame
+    d_out[n] = func_project(Ec, Ey, Er, rel) - rest
+    dd_out[n] = func_project(Ec, Ey, Er, vel[n] - V - W.cross(rel))
+
+
+@ti.func
 def func_deformations(nm: ti.i32, X, V, W, R, pos, vel, u, ec, er, axis_c, axis_r, d_out, dd_out):
     for n in range(3 * nm):
-        rel = pos[n] - X
-        Ec, Ey, Er = func_axes(R, axis_c, axis_r, n)
-        rest = ti.Vector([u[n].dot(ec[n]), u[n][1], u[n].dot(er[n])])     # in the rim frame
-        d_out[n] = func_project(Ec, Ey, Er, rel) - rest
-        dd_out[n] = func_project(Ec, Ey, Er, vel[n] - V - W.cross(rel))
+        func_node_deformation(n, X, V, W, R, pos, vel, u, ec, er, axis_c, axis_r, d_out, dd_out)
 
 
 @ti.func
@@ -165,6 +175,42 @@ def func_element_forces(nm: ti.i32, R, prm, axis_c, axis_r, d, dd, f_out, with_e
 
 
 @ti.func
+def func_node_element_force(n, nm: ti.i32, R, prm, axis_c, axis_r, d, dd):
+    """The element force on node n alone (world frame): func_element_forces gathered by the
+    node instead of scattered by the element, for a step that runs the nodes in parallel
+    (kernel_tire_substeps_block).  Each element is evaluated by both of its nodes, so it
+    costs twice the scatter, but no two threads write the same node."""
+    plane = n // nm
+    a = n % nm
+    Ec, Ey, Er = func_axes(R, axis_c, axis_r, n)
+    f = ti.Vector([0.0, 0.0, 0.0])
+    if plane < 2:           # rim - sidewall
+        f += -(prm[PRM_K + 0] * d[n][2]) * Er - (prm[PRM_K + 1] * d[n][0]) * Ec - (prm[PRM_K + 6] * d[n][1]) * Ey
+    # in-plane: node n is the first node of the element to its successor, the second of
+    # the element from its predecessor
+    nxt = plane * nm + (a + 1) % nm
+    prv = plane * nm + (a + nm - 1) % nm
+    sr = prm[PRM_K + 2] * (d[nxt][2] - d[n][2])
+    sc = prm[PRM_K + 3] * (d[nxt][0] - d[n][0]) + prm[PRM_C + 3] * (dd[nxt][0] - dd[n][0])
+    f += sr * Er + sc * Ec
+    sr = prm[PRM_K + 2] * (d[n][2] - d[prv][2])
+    sc = prm[PRM_K + 3] * (d[n][0] - d[prv][0]) + prm[PRM_C + 3] * (dd[n][0] - dd[prv][0])
+    f += -sr * Er - sc * Ec
+    # sidewall - belt, in the sidewall node's frame
+    if plane < 2:
+        b = 2 * nm + a
+        f += prm[PRM_K + 4] * (d[b][1] - d[n][1]) * Ey + prm[PRM_K + 5] * (d[b][2] - d[n][2]) * Er \
+            + prm[PRM_K + 7] * (d[b][0] - d[n][0]) * Ec
+    else:
+        for side in ti.static(range(2)):
+            m = side * nm + a
+            Ec_m, _, Er_m = func_axes(R, axis_c, axis_r, m)
+            f -= prm[PRM_K + 4] * (d[n][1] - d[m][1]) * Ey + prm[PRM_K + 5] * (d[n][2] - d[m][2]) * Er_m \
+                + prm[PRM_K + 7] * (d[n][0] - d[m][0]) * Ec_m
+    return f
+
+
+@ti.func
 def func_ring_self_damping(prm):
     """Coefficients (c, y, r) with which a node's own velocity enters the ring damper c4.
 
@@ -192,32 +238,39 @@ def func_implicit_local_damping(nm: ti.i32, dt, Xs, Vs, Ws, Rs, prm, node_mass, 
     """
     F = ti.Vector([0.0, 0.0, 0.0])
     T = ti.Vector([0.0, 0.0, 0.0])
+    for a in range(nm):
+        Fa, Ta = func_angle_implicit_damping(a, nm, dt, Xs, Vs, Ws, Rs, prm, node_mass, axis_c, axis_r, pos, vel)
+        F += Fa
+        T += Ta
+    return F, T
+
+
+@ti.func
+def func_angle_implicit_damping(a, nm: ti.i32, dt, Xs, Vs, Ws, Rs, prm, node_mass, axis_c, axis_r, pos, vel):
+    """func_implicit_local_damping at angle a (its three nodes); returns the rim's part."""
     c_rim = ti.Vector([prm[PRM_C + 1], prm[PRM_C + 6], prm[PRM_C + 0]])
     c_side = ti.Vector([prm[PRM_C + 5], prm[PRM_C + 2], prm[PRM_C + 4]])
-    for a in range(nm):
-        L, Rn, B = a, nm + a, 2 * nm + a
-        Ec, Ey, Er = func_axes(Rs, axis_c, axis_r, a)
-        relL, relR, relB = pos[L] - Xs, pos[Rn] - Xs, pos[B] - Xs
-        uL = func_project(Ec, Ey, Er, vel[L] - Vs - Ws.cross(relL))
-        uR = func_project(Ec, Ey, Er, vel[Rn] - Vs - Ws.cross(relR))
-        uB = func_project(Ec, Ey, Er, vel[B] - Vs - Ws.cross(relB))
-        mL, mR, mB = node_mass[L], node_mass[Rn], node_mass[B]
-        aL = mL + dt * (c_rim + c_side)
-        aR = mR + dt * (c_rim + c_side)
-        e = dt * c_side
-        b = mB + 2.0 * dt * c_side
-        uB_new = (mB * uB + e * mL * uL / aL + e * mR * uR / aR) / (b - e * e / aL - e * e / aR)
-        uL_new = (mL * uL + e * uB_new) / aL
-        uR_new = (mR * uR + e * uB_new) / aR
-        vel[L] += func_world(Ec, Ey, Er, uL_new - uL)
-        vel[Rn] += func_world(Ec, Ey, Er, uR_new - uR)
-        vel[B] += func_world(Ec, Ey, Er, uB_new - uB)
-        # the rim dampers pull the rim along the nodes' rates
-        fLw = func_world(Ec, Ey, Er, c_rim * uL_new)
-        fRw = func_world(Ec, Ey, Er, c_rim * uR_new)
-        F += fLw + fRw
-        T += relL.cross(fLw) + relR.cross(fRw)
-    return F, T
+    L, Rn, B = a, nm + a, 2 * nm + a
+    Ec, Ey, Er = func_axes(Rs, axis_c, axis_r, a)
+    relL, relR, relB = pos[L] - Xs, pos[Rn] - Xs, pos[B] - Xs
+    uL = func_project(Ec, Ey, Er, vel[L] - Vs - Ws.cross(relL))
+    uR = func_project(Ec, Ey, Er, vel[Rn] - Vs - Ws.cross(relR))
+    uB = func_project(Ec, Ey, Er, vel[B] - Vs - Ws.cross(relB))
+    mL, mR, mB = node_mass[L], node_mass[Rn], node_mass[B]
+    aL = mL + dt * (c_rim + c_side)
+    aR = mR + dt * (c_rim + c_side)
+    e = dt * c_side
+    b = mB + 2.0 * dt * c_side
+    uB_new = (mB * uB + e * mL * uL / aL + e * mR * uR / aR) / (b - e * e / aL - e * e / aR)
+    uL_new = (mL * uL + e * uB_new) / aL
+    uR_new = (mR * uR + e * uB_new) / aR
+    vel[L] += func_world(Ec, Ey, Er, uL_new - uL)
+    vel[Rn] += func_world(Ec, Ey, Er, uR_new - uR)
+    vel[B] += func_world(Ec, Ey, Er, uB_new - uB)
+    # the rim dampers pull the rim along the nodes' rates
+    fLw = func_world(Ec, Ey, Er, c_rim * uL_new)
+    fRw = func_world(Ec, Ey, Er, c_rim * uR_new)
+    return fLw + fRw, relL.cross(fLw) + relR.cross(fRw)
 
 
 @ti.func
@@ -231,6 +284,75 @@ def func_ground_force(p, v, prm):
         ft = -vt * (prm[PRM_MU] * fn / ti.max(speed, prm[PRM_FRICTION_REG]))
         f = ti.Vector([ft[0], ft[1], fn])
     return f
+
+
+@ti.func
+def func_node_contact_step(n, fe, dt, Xs, Rs, g, rigid: ti.template(), ground: ti.template(), soil: ti.template(),
+                           law: ti.template(), nodes_parallel: ti.template(), prm, node_mass, axis_c, axis_r, pos,
+                           vel, f_contact):
+    """Node n's ground force and, for a deformable tire, its velocity update under the
+    element force ``fe``; returns (ground force and its moment about the rim centre, the
+    rim's force, the rim's torque) for the sums of the sub-step."""
+    fc = ti.Vector([0.0, 0.0, 0.0])
+    if ti.static(ground == GROUND_RIGID):
+        fc = func_ground_force(pos[n], vel[n], prm)
+    if ti.static(ground == GROUND_SOIL):
+        Ec, Ey, Er = func_axes(Rs, axis_c, axis_r, n)
+        fc = ct.func_soil_force(n, pos[n], vel[n], Ec, Ey, Er, dt, soil, law, nodes_parallel)
+    f_contact[n] = fc
+    rel = pos[n] - Xs
+    mc = rel.cross(fc)
+    F = fc
+    T = mc
+    if ti.static(not rigid):
+        m = node_mass[n]
+        acc = (fe + fc) / m + g - prm[PRM_GLOBAL_DAMP] * vel[n]
+        # the ring damper's own part implicitly (see func_ring_self_damping)
+        Ec, Ey, Er = func_axes(Rs, axis_c, axis_r, n)
+        a_loc = func_project(Ec, Ey, Er, acc)
+        D = func_ring_self_damping(prm)
+        dv = dt * a_loc * m / (m + dt * D)
+        vel[n] += func_world(Ec, Ey, Er, dv)
+        # the rim takes the reaction of the element force the node actually felt
+        fe_eff = fe - func_world(Ec, Ey, Er, D * dv)
+        F = -fe_eff
+        T = -rel.cross(fe_eff)
+    return ti.Vector([fc[0], fc[1], fc[2], mc[0], mc[1], mc[2]]), F, T
+
+
+@ti.func
+def func_rim_step(F, T, dt, Xs, Vs, Ws, Rs, rim_mass, rim_inertia_body, prm, dof_held, dof_target, drive_frame,
+                  X, V, W, R):
+    """Rim translation and rotation under the sub-step's force F and torque T (the
+    applied load, gravity and every node's reaction); held DOFs take their target."""
+    Vn = Vs + dt * F / rim_mass
+    Iw = Rs @ rim_inertia_body[None] @ Rs.transpose()
+    Wn = Ws + dt * (Iw.inverse() @ (T - Ws.cross(Iw @ Ws) - prm[PRM_GLOBAL_DAMP] * (Iw @ Ws)))
+    # translations held in world axes, rotations in the drive frame Q (wheel heading
+    # and camber: x heading, y spin axis), so the spin can be held or left free
+    Q = drive_frame[None]
+    Wq = Q.transpose() @ Wn
+    for c in ti.static(range(3)):
+        if dof_held[None][c] == HOLD_SPEED:
+            Vn[c] = dof_target[None][c]
+        if dof_held[None][3 + c] == HOLD_SPEED:
+            Wq[c] = dof_target[None][3 + c]
+    if dof_held[None][2] == HOLD_HEIGHT:      # axle height servo: target is a height
+        vmax = prm[PRM_SERVO_SPEED]
+        Vn[2] = ti.max(-vmax, ti.min(vmax, (dof_target[None][2] - Xs[2]) / HEIGHT_SERVO_TIME_S))
+    Wn = Q @ Wq
+    V[None] = Vn
+    W[None] = Wn
+    X[None] = Xs + dt * Vn
+    R[None] = func_orthonormalize(func_rodrigues(Wn * dt) @ Rs)
+
+
+@ti.func
+def func_rigid_node_place(n, u, X, V, W, R, pos, vel):
+    """A rigid wheel's node n rides on the rim: at its new pose."""
+    rel = R[None] @ u[n]
+    pos[n] = X[None] + rel
+    vel[n] = V[None] + W[None].cross(rel)
 
 
 @ti.kernel
@@ -250,7 +372,8 @@ def kernel_tire_substeps(
     d: ti.template(), dd: ti.template(), axis_c: ti.template(), axis_r: ti.template(), f_elem: ti.template(),
     f_contact: ti.template(), contact_total_out: ti.template(),
 ):
-    """Advance ``n_sub`` sub-steps of ``dt``.  Serial on purpose: hundreds of nodes."""
+    """Advance ``n_sub`` sub-steps of ``dt``.  Serial on purpose: hundreds of nodes (a
+    CPU thread does them in tens of microseconds; see kernel_tire_substeps_block for GPUs)."""
     ti.loop_config(serialize=True)
     for _ in range(n_sub):
         Xs, Vs, Ws, Rs = X[None], V[None], W[None], R[None]
@@ -265,33 +388,11 @@ def kernel_tire_substeps(
         T = rim_torque_in[None]
         ctot = ti.Vector([0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
         for n in range(n_nodes):
-            fc = ti.Vector([0.0, 0.0, 0.0])
-            if ti.static(ground == GROUND_RIGID):
-                fc = func_ground_force(pos[n], vel[n], prm[None])
-            if ti.static(ground == GROUND_SOIL):
-                Ec, Ey, Er = func_axes(Rs, axis_c, axis_r, n)
-                fc = ct.func_soil_force(n, pos[n], vel[n], Ec, Ey, Er, dt, soil, law)
-            f_contact[n] = fc
-            rel = pos[n] - Xs
-            mc = rel.cross(fc)
-            ctot += ti.Vector([fc[0], fc[1], fc[2], mc[0], mc[1], mc[2]])
-            if ti.static(rigid):
-                F += fc
-                T += mc
-            else:
-                fe = f_elem[n]
-                m = node_mass[n]
-                acc = (fe + fc) / m + g - prm[None][PRM_GLOBAL_DAMP] * vel[n]
-                # the ring damper's own part implicitly (see func_ring_self_damping)
-                Ec, Ey, Er = func_axes(Rs, axis_c, axis_r, n)
-                a_loc = func_project(Ec, Ey, Er, acc)
-                D = func_ring_self_damping(prm[None])
-                dv = dt * a_loc * m / (m + dt * D)
-                vel[n] += func_world(Ec, Ey, Er, dv)
-                # the rim takes the reaction of the element force the node actually felt
-                fe_eff = fe - func_world(Ec, Ey, Er, D * dv)
-                F -= fe_eff
-                T -= rel.cross(fe_eff)
+            c6, Fn, Tn = func_node_contact_step(n, f_elem[n], dt, Xs, Rs, g, rigid, ground, soil, law, False,
+                                                prm[None], node_mass, axis_c, axis_r, pos, vel, f_contact)
+            ctot += c6
+            F += Fn
+            T += Tn
         if ti.static(not rigid):
             Fd, Td = func_implicit_local_damping(nm, dt, Xs, Vs, Ws, Rs, prm[None], node_mass, axis_c, axis_r, pos,
                                                  vel)
@@ -302,32 +403,108 @@ def kernel_tire_substeps(
         contact_total_out[None] = ctot
         if ti.static(ground == GROUND_SOIL):
             soil.acc_steps[None] += 1
-        # rim: translation and rotation, held DOFs take their target velocity
-        Vn = Vs + dt * F / rim_mass
-        Iw = Rs @ rim_inertia_body[None] @ Rs.transpose()
-        Wn = Ws + dt * (Iw.inverse() @ (T - Ws.cross(Iw @ Ws) - prm[None][PRM_GLOBAL_DAMP] * (Iw @ Ws)))
-        # translations held in world axes, rotations in the drive frame Q (wheel heading
-        # and camber: x heading, y spin axis), so the spin can be held or left free
-        Q = drive_frame[None]
-        Wq = Q.transpose() @ Wn
-        for c in ti.static(range(3)):
-            if dof_held[None][c] == HOLD_SPEED:
-                Vn[c] = dof_target[None][c]
-            if dof_held[None][3 + c] == HOLD_SPEED:
-                Wq[c] = dof_target[None][3 + c]
-        if dof_held[None][2] == HOLD_HEIGHT:      # axle height servo: target is a height
-            vmax = prm[None][PRM_SERVO_SPEED]
-            Vn[2] = ti.max(-vmax, ti.min(vmax, (dof_target[None][2] - Xs[2]) / HEIGHT_SERVO_TIME_S))
-        Wn = Q @ Wq
-        V[None] = Vn
-        W[None] = Wn
-        X[None] = Xs + dt * Vn
-        R[None] = func_orthonormalize(func_rodrigues(Wn * dt) @ Rs)
+        func_rim_step(F, T, dt, Xs, Vs, Ws, Rs, rim_mass, rim_inertia_body, prm[None], dof_held, dof_target,
+                      drive_frame, X, V, W, R)
         if ti.static(rigid):          # nodes ride on the rim: keep them at its new pose
             for n in range(n_nodes):
-                rel = R[None] @ u[n]
-                pos[n] = X[None] + rel
-                vel[n] = Vn + Wn.cross(rel)
+                func_rigid_node_place(n, u, X, V, W, R, pos, vel)
+
+
+# threads of the one block of kernel_tire_substeps_block; a power of two (tree reduction)
+TIRE_BLOCK = 256
+SUMS = 12       # per-thread partial sums of a sub-step: contact force and moment (6), rim F (3), T (3)
+
+
+@ti.kernel
+def kernel_tire_substeps_block(
+    n_sub: ti.i32, dt: float, nm: ti.i32, rigid: ti.template(), ground: ti.template(), soil: ti.template(),
+    law: ti.template(),
+    prm: ti.template(), node_mass: ti.template(), u: ti.template(), ec: ti.template(), er: ti.template(),
+    rim_mass: float, rim_inertia_body: ti.template(), gravity: ti.template(),
+    rim_force_in: ti.template(), rim_torque_in: ti.template(), dof_held: ti.template(),
+    dof_target: ti.template(), drive_frame: ti.template(),
+    X: ti.template(), V: ti.template(), W: ti.template(), R: ti.template(),
+    pos: ti.template(), vel: ti.template(),
+    d: ti.template(), dd: ti.template(), axis_c: ti.template(), axis_r: ti.template(), f_elem: ti.template(),
+    f_contact: ti.template(), contact_total_out: ti.template(),
+):
+    """kernel_tire_substeps for a GPU (CUDA): the same sub-steps by one block of
+    TIRE_BLOCK threads, the nodes (and angles) strided over the threads, a block barrier
+    between the phases that read what another thread wrote, and the rim's sums by a tree
+    reduction in shared memory.  One launch per terrain update, as on the CPU; a single
+    GPU thread running the serial kernel would be far slower than a CPU core.
+
+    Phases of a sub-step: (1) axes and deformations per node; (2) element force
+    (gathered, func_node_element_force), ground force and velocity per node; (3) the
+    implicit dampers per angle and the positions of its three nodes; (4) the sums, then
+    thread 0 moves the rim; (5) a rigid wheel's nodes follow it.  The soil's per-column
+    memory is written with atomic minima, so nodes over one column in the same sub-step
+    may see each other's update in any order (the serial kernel: in node order).
+    """
+    ti.loop_config(block_dim=TIRE_BLOCK)
+    for tid in range(TIRE_BLOCK):
+        part = ti.simt.block.SharedArray((TIRE_BLOCK, SUMS), float)
+        n_nodes = 3 * nm
+        for _ in range(n_sub):
+            Xs, Vs, Ws, Rs = X[None], V[None], W[None], R[None]
+            g = gravity[None]
+            p = prm[None]
+            n = tid
+            while n < n_nodes:
+                if ti.static(not rigid or ground == GROUND_SOIL):
+                    func_node_world_axes(n, Rs, ec, er, axis_c, axis_r)
+                if ti.static(not rigid):
+                    func_node_deformation(n, Xs, Vs, Ws, Rs, pos, vel, u, ec, er, axis_c, axis_r, d, dd)
+                n += TIRE_BLOCK
+            ti.simt.block.sync()
+            acc = ti.Vector([0.0] * SUMS)
+            n = tid
+            while n < n_nodes:
+                fe = ti.Vector([0.0, 0.0, 0.0])
+                if ti.static(not rigid):
+                    fe = func_node_element_force(n, nm, Rs, p, axis_c, axis_r, d, dd)
+                    f_elem[n] = fe
+                c6, Fn, Tn = func_node_contact_step(n, fe, dt, Xs, Rs, g, rigid, ground, soil, law, True, p,
+                                                    node_mass, axis_c, axis_r, pos, vel, f_contact)
+                acc += ti.Vector([c6[0], c6[1], c6[2], c6[3], c6[4], c6[5], Fn[0], Fn[1], Fn[2], Tn[0], Tn[1], Tn[2]])
+                n += TIRE_BLOCK
+            ti.simt.block.sync()
+            if ti.static(not rigid):
+                a = tid
+                while a < nm:
+                    Fa, Ta = func_angle_implicit_damping(a, nm, dt, Xs, Vs, Ws, Rs, p, node_mass, axis_c, axis_r, pos,
+                                                         vel)
+                    for m in ti.static(range(3)):
+                        pos[m * nm + a] += dt * vel[m * nm + a]
+                    acc += ti.Vector([0.0] * 6 + [Fa[0], Fa[1], Fa[2], Ta[0], Ta[1], Ta[2]])
+                    a += TIRE_BLOCK
+            for c in ti.static(range(SUMS)):
+                part[tid, c] = acc[c]
+            ti.simt.block.sync()
+            stride = TIRE_BLOCK // 2
+            while stride > 0:
+                if tid < stride:
+                    for c in ti.static(range(SUMS)):
+                        part[tid, c] += part[tid + stride, c]
+                ti.simt.block.sync()
+                stride //= 2
+            if tid == 0:
+                F = rim_force_in[None] + rim_mass * g - p[PRM_GLOBAL_DAMP] * rim_mass * Vs
+                T = rim_torque_in[None]
+                F += ti.Vector([part[0, 6], part[0, 7], part[0, 8]])
+                T += ti.Vector([part[0, 9], part[0, 10], part[0, 11]])
+                contact_total_out[None] = ti.Vector([part[0, c] for c in ti.static(range(6))])
+                if ti.static(ground == GROUND_SOIL):
+                    soil.acc_steps[None] += 1
+                func_rim_step(F, T, dt, Xs, Vs, Ws, Rs, rim_mass, rim_inertia_body, p, dof_held, dof_target,
+                              drive_frame, X, V, W, R)
+            ti.simt.block.sync()
+            if ti.static(rigid):
+                n = tid
+                while n < n_nodes:
+                    func_rigid_node_place(n, u, X, V, W, R, pos, vel)
+                    n += TIRE_BLOCK
+                ti.simt.block.sync()
 
 
 @ti.kernel

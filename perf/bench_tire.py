@@ -5,7 +5,9 @@ plane, f32 and f64, (a) in free flight (elements, rim, integration only) and (b)
 3 cm into sandy loam 11 % with Bekker contact, Janosi shear and bulldozing at every node
 (the rolling runs' inner loop).  Also reports each tire's largest stable dt and the
 real-time cost it implies at the wheel runs' default dt (0.8 of the limit): us per
-sub-step / dt = wall/sim of the tire alone.
+sub-step / dt = wall/sim of the tire alone.  On CUDA both step kernels are timed: the
+serial one (one GPU thread) and the block one (kernel_tire_substeps_block, the default
+there), so the table shows what the block buys.
 
     python -m perf.bench_tire [--nm 72 100 200] [--precision f32 f64] [--steps 20000]
 """
@@ -17,7 +19,8 @@ from pathlib import Path
 from perf.common import best_time, print_table, write_results
 
 
-def time_case(nm: int, precision: str, contact: bool, steps: int, threads: int = 1, arch: str = "cpu"):
+def time_case(nm: int, precision: str, contact: bool, steps: int, threads: int = 1, arch: str = "cpu",
+              kernel: str = "serial"):
     from engine import backend
     from engine.config import ContactOptions, TerrainGrid, load_soil, read_yaml, validate
     from engine.config import TireSpec
@@ -29,7 +32,7 @@ def time_case(nm: int, precision: str, contact: bool, steps: int, threads: int =
     data = read_yaml(Path(__file__).resolve().parent.parent / "configs/tires/michelin_ltx_at2.yaml")
     data["masses_per_plane"] = nm
     spec = validate(TireSpec, data, "michelin_ltx_at2.yaml")
-    tire = Tire(spec, ground=None)
+    tire = Tire(spec, ground=None, step_kernel=kernel)
     limit = stable_time_step(spec)
     dt = DEFAULT_DT_FRACTION * limit             # the wheel runs' default sub-step
     if contact:
@@ -46,19 +49,22 @@ def time_case(nm: int, precision: str, contact: bool, steps: int, threads: int =
     best = best_time(lambda: tire.step(steps, dt, ground=contact)) / steps
     n_contact = int((tire.soil_contact.pressure.to_numpy() > 0).sum()) if contact else 0
     return {"nm": nm, "nodes": 3 * nm, "precision": precision, "contact": contact, "threads": threads,
-            "arch": arch, "us_per_substep": best * 1e6, "stable_dt_s": limit, "run_dt_s": dt,
+            "arch": arch, "kernel": kernel, "us_per_substep": best * 1e6, "stable_dt_s": limit, "run_dt_s": dt,
             "tire_wall_per_sim": best / dt, "nodes_in_contact": n_contact}
 
 
 def main(nms=(72, 100, 200), precisions=("f32", "f64"), steps=20000, out_dir=Path("perf/results"), arch="cpu"):
+    kernels = ("serial", "block") if arch == "cuda" else ("serial",)
     rows = []
     for precision in precisions:
         for nm in nms:
             for contact in (False, True):
-                rows.append(time_case(nm, precision, contact, steps, arch=arch))
-    header = f"{'Nm':>4s} {'nodes':>5s} {'prec':4s} {'contact':7s} {'us/substep':>10s} {'stable dt':>10s} " \
-             f"{'run dt':>9s} {'wall/sim':>8s} {'in contact':>10s}"
+                for kernel in kernels:
+                    rows.append(time_case(nm, precision, contact, steps, arch=arch, kernel=kernel))
+    header = f"{'Nm':>4s} {'nodes':>5s} {'prec':4s} {'contact':7s} {'kernel':6s} {'us/substep':>10s} " \
+             f"{'stable dt':>10s} {'run dt':>9s} {'wall/sim':>8s} {'in contact':>10s}"
     print_table(header, [f"{r['nm']:4d} {r['nodes']:5d} {r['precision']:4s} {'soil' if r['contact'] else 'none':7s} "
+                         f"{r['kernel']:6s} "
                          f"{r['us_per_substep']:10.2f} {r['stable_dt_s']:10.3e} {r['run_dt_s']:9.2e} "
                          f"{r['tire_wall_per_sim']:8.2f} {r['nodes_in_contact']:10d}" for r in rows])
     return write_results(out_dir, "tire", rows)

@@ -19,7 +19,7 @@ timeout 60 python -m perf.bench_stress_fft --arch cuda --threads 1 --precision f
     > "$OUT/stress_fft.txt" 2>&1
 timeout 40 python -m perf.bench_compaction --arch cuda --threads 1 --precision f32 f64 --quick --out "$OUT" \
     > "$OUT/compaction.txt" 2>&1
-timeout 40 python -m perf.bench_tire --arch cuda --nm 100 --precision f32 --steps 2000 --out "$OUT" > "$OUT/tire.txt" 2>&1
+timeout 60 python -m perf.bench_tire --arch cuda --nm 100 --precision f32 --steps 2000 --out "$OUT" > "$OUT/tire.txt" 2>&1
 timeout 60 python -m perf.bench_rolling --arch cuda --threads 1 --seconds 0.5 --out "$OUT" > "$OUT/rolling.txt" 2>&1
 python - "$OUT" <<'PY'
 import json, sys
@@ -31,7 +31,8 @@ TABLE = [
      "pairs_per_s", "pairs/s"),
     ("stress_fft", lambda r: f"stress fft/direct speedup, {r['case']} ({r['loads']} loads)", "speedup", "x"),
     ("compaction", lambda r: f"compaction {r['scaling']} {r['grid']} {r['precision']}", "cells_per_s", "cells/s"),
-    ("tire", lambda r: f"tire Nm {r['nm']} {r['precision']} {'on soil' if r['contact'] else 'free'}",
+    ("tire", lambda r: f"tire Nm {r['nm']} {r['precision']} {'on soil' if r['contact'] else 'free'} "
+              f"{r.get('kernel', 'serial')}",
      "us_per_substep", "us/sub-step"),
     ("rolling", lambda r: f"{r.get('case', 'reference')} rolling run {r['precision']} (cuda)", "wall_per_sim",
      "wall/sim"),

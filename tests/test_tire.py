@@ -128,3 +128,72 @@ def test_bad_tire_input(repo, change, needle):
     with pytest.raises(ConfigError) as err:
         validate(TireSpec, d, "michelin_ltx_at2.yaml")
     assert needle in str(err.value) and "michelin_ltx_at2.yaml" in str(err.value)
+
+
+def test_gathered_element_forces_equal_the_scattered_ones(ti64, repo):
+    """The GPU step's per-node (gathered) element force is the serial step's scatter, on
+    a tire with random deformations and rates in every direction."""
+    import taichi as ti
+
+    from kernels import tire_dynamics as kt
+
+    nm = 16
+    tire = Tire(ltx(repo, masses_per_plane=nm))
+    tire.place(height=1.0, velocity=(1.0, 0.0, 0.0), omega=(0.0, 3.0, 0.0))
+    rng = np.random.default_rng(5)
+    n = 3 * nm
+    tire.pos.from_numpy(tire.pos.to_numpy() + rng.normal(0.0, 5e-3, (n, 3)))
+    tire.vel.from_numpy(tire.vel.to_numpy() + rng.normal(0.0, 0.3, (n, 3)))
+    gathered = ti.Vector.field(3, float, n)
+
+    @ti.kernel
+    def both():
+        ti.loop_config(serialize=True)
+        for _ in range(1):
+            Xs, Vs, Ws, Rs = tire.X[None], tire.V[None], tire.W[None], tire.R[None]
+            kt.func_world_axes(n, Rs, tire.ec, tire.er, tire.axis_c, tire.axis_r)
+            kt.func_deformations(nm, Xs, Vs, Ws, Rs, tire.pos, tire.vel, tire.u, tire.ec, tire.er, tire.axis_c,
+                                 tire.axis_r, tire.d, tire.dd)
+            kt.func_element_forces(nm, Rs, tire.prm[None], tire.axis_c, tire.axis_r, tire.d, tire.dd, tire.f_elem,
+                                   False)
+        for m in range(n):
+            gathered[m] = kt.func_node_element_force(m, nm, tire.R[None], tire.prm[None], tire.axis_c, tire.axis_r,
+                                                     tire.d, tire.dd)
+
+    both()
+    scattered, mine = tire.f_elem.to_numpy()[:n], gathered.to_numpy()
+    assert np.abs(scattered).max() > 100.0          # the deformations load every element
+    assert np.allclose(mine, scattered, rtol=0, atol=1e-12 * np.abs(scattered).max())
+
+
+@pytest.mark.parametrize("scenario, overrides", [("rolling_ltx_fast.yaml", ["terrain.length_m=2.0"]),
+                                                ("lugged_rigid.yaml", [])])
+def test_gpu_block_step_follows_the_serial_step(arch, repo, scenario, overrides):
+    """On CUDA: the block-parallel sub-steps (one GPU block) and the serial kernel give the
+    same wheel run on soil, for the 3-layer tire and a lugged rigid wheel (the order in
+    which nodes update the soil's column memory is the only difference)."""
+    if arch != "cuda":
+        pytest.skip("kernel_tire_substeps_block needs arch=cuda (run with --backend cuda)")
+    from engine import backend
+    from engine.config import load_scenario
+    from engine.drivers import apply_drivers
+    from engine.simulation import WheelRun
+
+    results = {}
+    for kernel in ("serial", "block"):
+        backend.init(arch, 1, "f64")
+        sc, _ = load_scenario(repo / "configs/scenarios" / scenario, overrides)
+        run = WheelRun(sc, step_kernel=kernel)
+        assert run.tire.block_step == (kernel == "block")
+        run.place(sc.phases[0].drivers)
+        for ph in sc.phases:                    # 0.1 s of settling, 0.1 s of rolling
+            apply_drivers(run.tire, ph.drivers)
+            for _ in range(int(round(min(ph.duration_s, 0.1) / run.steps["terrain_dt"]))):
+                run.interval(0, ph.drivers)
+        results[kernel] = (run.tire.X.to_numpy(), run.tire.contact_total.to_numpy(),
+                           float(run.terrain.totals.to_numpy()[1]))
+    (x_s, c_s, e_s), (x_b, c_b, e_b) = results["serial"], results["block"]
+    assert c_s[2] > 1000.0 and e_s > 0.0                 # on the soil and compacting it
+    assert np.allclose(x_b, x_s, rtol=0, atol=2e-4)
+    assert np.allclose(c_b[:3], c_s[:3], rtol=0.02, atol=20.0)
+    assert e_b == pytest.approx(e_s, rel=0.02)
