@@ -56,6 +56,19 @@ _current: Optional[BackendInfo] = None
 _generation = 0
 
 
+class StateBlock:
+    """Base of the objects passed whole to kernels as one ``ti.template()`` argument (a
+    Tire, a Terrain, a SoilContact): the kernel reads their fields as attributes at compile
+    time and Taichi keys the compiled kernel on a weak reference to the object.
+
+    Not ``@ti.data_oriented``: that decorator replaces ``__getattribute__``, which made
+    every attribute access from Python cost about 1 us (measured: a tire step launch went
+    from 50 to 120 us). The ``_data_oriented`` marker alone is what taichi 1.7's argument
+    mapper looks for (kernel_impl.TaichiCallableTemplateMapper.extract_arg).
+    """
+    _data_oriented = True
+
+
 class BackendError(RuntimeError):
     """The backend was asked for something it cannot provide (e.g. CUDA without a GPU)."""
 

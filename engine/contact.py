@@ -71,8 +71,7 @@ def contact_parameters(soil: Soil, options: ContactOptions, spec: TireSpec, grid
     return p
 
 
-@ti.data_oriented
-class SoilContact:
+class SoilContact(backend.StateBlock):
     """Contact state of one tire on one grid (see kernels.contact for the fields)."""
 
     def __init__(self, spec: TireSpec, n_alloc: int, soil: Optional[Soil] = None,

@@ -30,7 +30,6 @@ from engine.outputs import Recorder
 from engine.progress import Progress
 from engine.terrain import Terrain
 from engine.tire import Tire, refuse_dt_above_limit, stable_time_step
-from kernels import contact as kc
 from kernels import diagnostics as kd
 from kernels import tire_dynamics as kt
 
@@ -41,7 +40,8 @@ RIGID_WHEEL_DT_S = 2e-4
 # within their spread over the averaging window (DP 230-240 N, sinkage 58.6-58.7 mm)
 DEFAULT_DT_FRACTION = 0.8
 CHECK_EVERY = 100          # terrain intervals between divergence checks
-STAGES = ("tire_contact", "loads", "stress", "compaction", "diagnostics")
+# "terrain": loads, stress and compaction in one launch (the run); separately when time_stages
+STAGES = ("tire_contact", "terrain", "loads", "stress", "compaction", "diagnostics")
 
 
 def soil_contact_ground(spec: TireSpec, sc: WheelScenario) -> GroundContact:
@@ -75,8 +75,13 @@ class WheelRun:
     """Tire + terrain + contact of a ``kind: wheel`` scenario, stepped phase by phase."""
 
     def __init__(self, sc: WheelScenario, source: str = "<scenario>", quiet: bool = True,
-                 step_kernel: str = "auto"):
+                 step_kernel: str = "auto", time_stages: bool = False):
+        """``time_stages``: launch the loads, stress and compaction separately and wait for
+        each stage, so that ``stage_s`` splits the time (the profile of perf.bench_rolling);
+        otherwise the terrain update is one launch and nothing waits (stage_s then holds
+        the tire and the terrain launches, which on a GPU return before they finish)."""
         self.info = backend.ensure()
+        self.time_stages = bool(time_stages)
         self.sc = sc
         self.steps = tire_time_step(sc, source)
         self.tire = Tire(sc.tire, ground=None, step_kernel=step_kernel)
@@ -132,29 +137,30 @@ class WheelRun:
     def _timed(self, stage: str, fn, *args) -> None:
         t0 = time.perf_counter()
         fn(*args)
-        backend.sync()
+        if self.time_stages:
+            backend.sync()
         self.stage_s[stage] += time.perf_counter() - t0
 
     def interval(self, pass_index: int, drv) -> None:
         """One terrain interval: tire sub-steps with contact, loads, terrain, diagnostics."""
         sc, st, tr = self.sc, self.steps, self.terrain
+        n_nodes, cap = self.tire.pos.shape[0], sc.coupling.cap_at_contact_pressure
         self._timed("tire_contact", self.tire.step, st["n_sub"], st["dt"])
-        self._timed("loads", kc.kernel_loads_to_terrain, self.tire.pos.shape[0], self.contact,
-                    sc.coupling.cap_at_contact_pressure, tr.load_xy, tr.load_force, tr.load_count, tr.stress_cap)
-        if sc.coupling.terrain:
-            self._timed("stress", tr.compute_stress)
-            self._timed("compaction", tr.compact, st["terrain_dt"])
+        if sc.coupling.terrain and not self.time_stages:
+            self._timed("terrain", tr.update_from_contact, self.contact, n_nodes, cap, st["terrain_dt"])
+        else:
+            self._timed("loads", tr.take_contact_loads, self.contact, n_nodes, cap)
+            if sc.coupling.terrain:
+                self._timed("stress", tr.compute_stress)
+                self._timed("compaction", tr.compact, st["terrain_dt"])
         self.t += st["terrain_dt"]
         if self._heading_of is not drv:
             self.heading[None] = heading_frame(drv).tolist()
             self._heading_of = drv
         self._timed("diagnostics", kd.kernel_record_wheel, self.recorder.row, self.t, pass_index,
                     rolling_radius(drv, sc.tire), sc.tire.unloaded_radius_m + 0.1, 0.5 * sc.tire.width_m,
-                    self.heading, self.tire.nm_kernel, self.tire.pos.shape[0], self.tire.rigid, self.tire.X,
-                    self.tire.V, self.tire.W, self.tire.drive_frame, self.tire.pos, self.tire.f_contact,
-                    self.contact, self.contact.law, tr.totals if sc.coupling.terrain else self.zero_totals,
-                    tr.load_xy, tr.load_force, tr.load_count, tr.surface_change, self.surface_work,
-                    self.recorder.buffer)
+                    self.heading, self.tire.rigid, self.tire, self.contact, self.contact.law, tr,
+                    tr.totals if sc.coupling.terrain else self.zero_totals, self.surface_work, self.recorder.buffer)
         self.recorder.advance()
 
     def check_finite(self) -> None:

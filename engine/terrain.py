@@ -28,6 +28,7 @@ from engine.config import Soil, StressOptions, TerrainGrid, layer_of_depths, pre
 from engine.stress_fft import FFTStress, fft_sizes
 from kernels import compaction as kc
 from kernels import subsoil_stress as ks
+from kernels import terrain_update as ku
 
 
 def subsoil_stress(load_xy, load_force, cell_xyz, nu: float) -> np.ndarray:
@@ -136,7 +137,7 @@ def first_yield_stress(rho0: float, rho_ks: float, c: float, cs: float, sigma_k:
     return float(np.sqrt(lo * hi))
 
 
-class Terrain:
+class Terrain(backend.StateBlock):
     """Soil-column grid and its state.
 
     Attributes (Taichi fields, shape (nx, ny, nz) unless noted):
@@ -185,6 +186,10 @@ class Terrain:
         # stress and compaction kernels visit
         self.reach = min((nx + ny) * self.dx,            # the whole grid (cutoff off)
                          max(ks.cutoff_factor(nu, stress.cutoff) for _, _, nu in self.nu_groups) * self.depth_total)
+        # the direct-summation task of each nu group, static in kernels.terrain_update:
+        # (nu, 2 nu for a compile-time power or -1, cutoff factor, depth lanes, k0, k1)
+        self.stress_groups = tuple((nu, ks.nu_quarters(nu), ks.cutoff_factor(nu, stress.cutoff),
+                                    ks.depth_lanes(k1 - k0), k0, k1) for k0, k1, nu in self.nu_groups)
         f3 = lambda: ti.field(float, (nx, ny, nz))  # noqa: E731
         self.rho, self.rho_p, self.mass = f3(), f3(), f3()
         self.sigma_yield = f3()          # stress at which the virgin line reaches rho_p (a cache)
@@ -268,18 +273,10 @@ class Terrain:
     def compute_stress(self) -> None:
         """sigma of every cell from the current loads (influence-bounded gather)."""
         backend.require_generation(self.generation, "Terrain")
-        ks.kernel_prepare_loads(self.load_xy, self.load_count, self.reach, self.origin[0], self.origin[1], self.dx,
-                                self.shape[0], self.shape[1], self.bbox, self.region)
+        ku.kernel_terrain_stress(self, self.fft is None)
         if self.fft is not None:
             self.fft.compute(self.load_xy, self.load_force, self.load_count, self.origin, self.dx,
                              self.stress_cap, self.region, self.sigma)
-            return
-        for k0, k1, nu in self.nu_groups:
-            ks.kernel_stress_grid(nu, ks.nu_quarters(nu), ks.cutoff_factor(nu, self.stress.cutoff),
-                                  ks.depth_lanes(k1 - k0),
-                                  self.origin[0], self.origin[1], self.dx, k0, k1, self.depth,
-                                  self.load_xy, self.load_force, self.load_count, self.bbox, self.stress_cap,
-                                  self.region, self.sigma)
 
     def set_stress(self, sigma: np.ndarray) -> None:
         """Impose ``sigma`` (nx, ny, nz, Pa) from the host, for every cell (no loads)."""
@@ -289,22 +286,38 @@ class Terrain:
 
     def compact(self, dt: float) -> None:
         """Advance the density law by dt under the current ``sigma`` (over the loads' reach,
-        see kernels.compaction.kernel_compact; :meth:`set_stress` opens the whole grid)."""
-        if dt != self._decay_dt:             # exp(-dt / tau) per layer, once per distinct dt
+        see kernels.compaction.func_compact; :meth:`set_stress` opens the whole grid)."""
+        self._set_decay(dt)
+        ku.kernel_terrain_compact(self, float(dt))
+
+    def _set_decay(self, dt: float) -> None:
+        """exp(-dt / tau) per layer, computed once per distinct dt."""
+        if dt != self._decay_dt:
             tau = self.tau.to_numpy().astype(np.float64)
             self.decay.from_numpy(np.where(tau > 0, np.exp(-float(dt) / np.maximum(tau, 1e-300)), 0.0)
                                   .astype(self.info.real_np))
             self._decay_dt = dt
-        kc.kernel_compact(self.rho_ks, self.c_index, self.cs_index, self.sigma_k, self.sigma_s, self.decay,
-                          self.cell_area, self.base_z, float(dt), self.sigma, self.mass, self.region,
-                          self.rho, self.rho_p, self.sigma_yield, self.sigma_prev, self.sigma_peak, self.energy,
-                          self.energy_plastic, self.power, self.depth, self.surface, self.surface_change,
-                          self.totals)
 
     def update(self, dt: float) -> None:
         """One terrain update: stress of the current loads, then compaction over dt."""
         self.compute_stress()
         self.compact(dt)
+
+    def take_contact_loads(self, contact, n_nodes: int, cap: bool) -> None:
+        """The contact's mean reactions since the last call become the load list
+        (``cap``: the stress cap follows the largest contact pressure); no update."""
+        ku.kernel_contact_loads(self, contact, int(n_nodes), bool(cap))
+
+    def update_from_contact(self, contact, n_nodes: int, cap: bool, dt: float) -> None:
+        """:meth:`take_contact_loads` then :meth:`update`, in one launch when the stress is
+        summed directly (kernels.terrain_update.kernel_terrain_update)."""
+        backend.require_generation(self.generation, "Terrain")
+        if self.fft is not None:
+            self.take_contact_loads(contact, n_nodes, cap)
+            self.update(dt)
+            return
+        self._set_decay(dt)
+        ku.kernel_terrain_update(self, contact, int(n_nodes), bool(cap), float(dt))
 
     def state_arrays(self) -> Dict[str, np.ndarray]:
         """The history a later run needs besides ``fields()`` (see :meth:`load_state`)."""

@@ -110,7 +110,7 @@ def stable_time_step(spec: TireSpec, ground: Optional[GroundContact] = None) -> 
     return min(elastic, damping)
 
 
-class Tire:
+class Tire(backend.StateBlock):
     """A tire (lumped 3-layer or rigid) and its rim, as Taichi fields.
 
     Attributes:
@@ -254,12 +254,8 @@ class Tire:
         """Advance ``n_sub`` sub-steps of ``dt`` in one launch; ``ground`` False: free flight."""
         backend.require_generation(self.generation, "Tire")
         kernel = kt.kernel_tire_substeps_block if self.block_step else kt.kernel_tire_substeps
-        kernel(int(n_sub), float(dt), self.nm_kernel, self.rigid, self.ground_mode(ground),
-               self.soil_contact, self.soil_contact.law, self.prm,
-               self.node_mass, self.u, self.ec, self.er, self.rim_mass, self.inertia,
-               self.gravity, self.rim_force, self.rim_torque, self.dof_held, self.dof_target,
-               self.drive_frame, self.X, self.V, self.W, self.R, self.pos, self.vel, self.d,
-               self.dd, self.axis_c, self.axis_r, self.f_elem, self.f_contact, self.contact_total)
+        kernel(int(n_sub), float(dt), self.rim_mass, self.rigid, self.ground_mode(ground), self.soil_contact.law,
+               self, self.soil_contact)
 
     def energy(self, dt: float = 0.0, ground: bool = True) -> Dict[str, float]:
         """Kinetic, elastic and ground-penalty energy (J); pass the run's ``dt`` to measure

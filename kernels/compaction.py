@@ -65,8 +65,8 @@ def func_virgin_stress(rho_p, rho_ks, c_index, sigma_k):
     return sigma_k * ti.exp((rho_p - rho_ks) / c_index / LOG10_E)
 
 
-@ti.kernel
-def kernel_compact(
+@ti.func
+def func_compact(
     # Model, per layer index k:
     rho_ks_in: ti.template(), c_index_in: ti.template(), cs_index_in: ti.template(),
     sigma_k_in: ti.template(), sigma_s_in: ti.template(), decay_in: ti.template(),
@@ -84,7 +84,7 @@ def kernel_compact(
     """Advance the cells by dt under ``sigma_in`` and rebuild heights, depths, surface.
 
     Only the columns of the union of ``region_in[0..2]`` (the loads' reach now and at the
-    two updates before, see kernels.subsoil_stress.kernel_prepare_loads) are visited:
+    two updates before, see kernels.subsoil_stress.func_prepare_loads) are visited:
     every other column has had zero stress for two updates and nothing left to change.
 
     ``surface_change_out[i, j]`` is the column's surface rise over this update (0 for the
@@ -166,7 +166,7 @@ def kernel_compact(
 def kernel_update_yield(rho_ks_in: ti.template(), c_index_in: ti.template(), sigma_k_in: ti.template(),
                         rho_p_in: ti.template(), yield_out: ti.template()):
     """The yield cache of every cell: the stress at which the virgin line reaches its plastic
-    density (kernel_compact keeps it up to date for the cells it changes)."""
+    density (func_compact keeps it up to date for the cells it changes)."""
     for i, j, k in rho_p_in:
         yield_out[i, j, k] = func_virgin_stress(rho_p_in[i, j, k], rho_ks_in[k], c_index_in[k], sigma_k_in[k])
 

@@ -174,13 +174,13 @@ def func_soil_force(n: ti.i32, p, v, Ec, Ey, Er, dt, soil: ti.template(), law: t
     return f
 
 
-@ti.kernel
-def kernel_loads_to_terrain(n_nodes: ti.i32, soil: ti.template(), cap: ti.template(), load_xy: ti.template(),
+@ti.func
+def func_loads_to_terrain(n_nodes: ti.i32, soil: ti.template(), cap: ti.template(), load_xy: ti.template(),
                             load_force: ti.template(), load_count: ti.template(), stress_cap: ti.template()):
     """Mean reactions since the last update become the terrain's load list; accumulators reset.
 
     ``cap`` (static) also sets the terrain's stress cap to the largest contact pressure
-    of the interval (see kernels.subsoil_stress.kernel_stress_grid).
+    of the interval (see kernels.subsoil_stress.func_stress_grid).
     """
     ti.loop_config(serialize=True)
     for _ in range(1):

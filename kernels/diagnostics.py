@@ -73,13 +73,11 @@ def kernel_record_wheel(
     # Record:
     row: ti.i32, t: float, pass_index: ti.i32, r_e: float, rut_offset: float, half_width: float,
     heading_in: ti.template(),
-    # Tire in:
-    nm: ti.i32, n_nodes: ti.i32, rigid: ti.template(), X: ti.template(), V: ti.template(), W: ti.template(),
-    drive_frame: ti.template(), pos: ti.template(), f_contact: ti.template(),
-    # Soil in:
-    soil: ti.template(), law: ti.template(), totals_in: ti.template(),
-    load_xy_in: ti.template(), load_force_in: ti.template(), load_count_in: ti.template(),
-    surface_change_in: ti.template(),
+    # Blocks in: the tire (engine.tire.Tire: X V W drive_frame pos f_contact), its soil
+    # contact (kernels.contact), the terrain (engine.terrain.Terrain: the load list and the
+    # surface change of the last update)
+    rigid: ti.template(), tire: ti.template(), soil: ti.template(), law: ti.template(), terrain: ti.template(),
+    totals_in: ti.template(),
     # Out:
     surface_work_io: ti.template(), buffer_out: ti.template(),
 ):
@@ -91,6 +89,11 @@ def kernel_record_wheel(
     the surface change of each load's column in the last terrain update (zero without one).
     ``heading_in[None]`` is the heading frame (a field: a matrix argument costs ~0.15 ms
     of Python per launch)."""
+    nm, n_nodes = ti.static(tire.nm_kernel, tire.pos.shape[0])
+    X, V, W, drive_frame, pos, f_contact = ti.static(tire.X, tire.V, tire.W, tire.drive_frame, tire.pos,
+                                                     tire.f_contact)
+    load_xy_in, load_force_in, load_count_in, surface_change_in = ti.static(
+        terrain.load_xy, terrain.load_force, terrain.load_count, terrain.surface_change)
     ti.loop_config(serialize=True)
     for _ in range(1):
         heading = heading_in[None]

@@ -102,8 +102,8 @@ def kernel_stress_points(
         sigma_out[m] = func_sum_loads(c[0], c[1], c[2], nu, q, load_xy_in, load_force_in, n_loads)
 
 
-@ti.kernel
-def kernel_prepare_loads(
+@ti.func
+def func_prepare_loads(
     load_xy_in: ti.template(), count_in: ti.template(), reach: float, origin_x: float, origin_y: float,
     spacing: float, nx: ti.i32, ny: ti.i32, bbox_out: ti.template(), region_io: ti.template(),
 ):
@@ -157,8 +157,8 @@ def depth_lanes(n_cells: int) -> int:
     return min(range(12, 3, -1), key=lambda w: (-(-n_cells // w) * w - n_cells, -w)) if n_cells > 4 else n_cells
 
 
-@ti.kernel
-def kernel_stress_grid(
+@ti.func
+def func_stress_grid(
     # Model:
     nu: float, q: ti.template(), cutoff_f: float, lanes: ti.template(),
     # Grid:

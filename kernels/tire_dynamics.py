@@ -355,25 +355,30 @@ def func_rigid_node_place(n, u, X, V, W, R, pos, vel):
     vel[n] = V[None] + W[None].cross(rel)
 
 
+def tire_fields(tire):
+    """The fields of a tire state block (engine.tire.Tire), bound at compile time by
+    ``ti.static(tire_fields(tire))``: model (parameters, node masses, undeformed places and
+    local axes, rim inertia, gravity), drivers (applied rim force and torque, held DOFs
+    and their targets, drive frame), state (rim X V W R, node pos vel) and work / output
+    fields (deformations and rates, world axes, element and contact forces, totals)."""
+    return (tire.prm, tire.node_mass, tire.u, tire.ec, tire.er, tire.inertia, tire.gravity,
+                     tire.rim_force, tire.rim_torque, tire.dof_held, tire.dof_target, tire.drive_frame,
+                     tire.X, tire.V, tire.W, tire.R, tire.pos, tire.vel, tire.d, tire.dd, tire.axis_c, tire.axis_r,
+                     tire.f_elem, tire.f_contact, tire.contact_total)
+
+
 @ti.kernel
-def kernel_tire_substeps(
-    n_sub: ti.i32, dt: float, nm: ti.i32, rigid: ti.template(), ground: ti.template(), soil: ti.template(),
-    law: ti.template(),
-    # Model:
-    prm: ti.template(), node_mass: ti.template(), u: ti.template(), ec: ti.template(), er: ti.template(),
-    rim_mass: float, rim_inertia_body: ti.template(), gravity: ti.template(),
-    # Drivers: applied rim force/torque (world), DOF mode (1 = held at target velocity), targets
-    rim_force_in: ti.template(), rim_torque_in: ti.template(), dof_held: ti.template(),
-    dof_target: ti.template(), drive_frame: ti.template(),
-    # State in/out:
-    X: ti.template(), V: ti.template(), W: ti.template(), R: ti.template(),
-    pos: ti.template(), vel: ti.template(),
-    # Work fields and out:
-    d: ti.template(), dd: ti.template(), axis_c: ti.template(), axis_r: ti.template(), f_elem: ti.template(),
-    f_contact: ti.template(), contact_total_out: ti.template(),
-):
+def kernel_tire_substeps(n_sub: ti.i32, dt: float, rim_mass: float, rigid: ti.template(), ground: ti.template(),
+                         law: ti.template(), tire: ti.template(), soil: ti.template()):
     """Advance ``n_sub`` sub-steps of ``dt``.  Serial on purpose: hundreds of nodes (a
-    CPU thread does them in tens of microseconds; see kernel_tire_substeps_block for GPUs)."""
+    CPU thread does them in tens of microseconds; see kernel_tire_substeps_block for GPUs).
+
+    ``tire``: the state block of an engine.tire.Tire (see tire_fields); ``soil``:
+    its kernels.contact soil block (used when ``ground`` is GROUND_SOIL)."""
+    nm = ti.static(tire.nm_kernel)
+    (prm, node_mass, u, ec, er, rim_inertia_body, gravity, rim_force_in, rim_torque_in, dof_held, dof_target,
+     drive_frame, X, V, W, R, pos, vel, d, dd, axis_c, axis_r, f_elem, f_contact,
+     contact_total_out) = ti.static(tire_fields(tire))
     ti.loop_config(serialize=True)
     for _ in range(n_sub):
         Xs, Vs, Ws, Rs = X[None], V[None], W[None], R[None]
@@ -416,18 +421,8 @@ SUMS = 12       # per-thread partial sums of a sub-step: contact force and momen
 
 
 @ti.kernel
-def kernel_tire_substeps_block(
-    n_sub: ti.i32, dt: float, nm: ti.i32, rigid: ti.template(), ground: ti.template(), soil: ti.template(),
-    law: ti.template(),
-    prm: ti.template(), node_mass: ti.template(), u: ti.template(), ec: ti.template(), er: ti.template(),
-    rim_mass: float, rim_inertia_body: ti.template(), gravity: ti.template(),
-    rim_force_in: ti.template(), rim_torque_in: ti.template(), dof_held: ti.template(),
-    dof_target: ti.template(), drive_frame: ti.template(),
-    X: ti.template(), V: ti.template(), W: ti.template(), R: ti.template(),
-    pos: ti.template(), vel: ti.template(),
-    d: ti.template(), dd: ti.template(), axis_c: ti.template(), axis_r: ti.template(), f_elem: ti.template(),
-    f_contact: ti.template(), contact_total_out: ti.template(),
-):
+def kernel_tire_substeps_block(n_sub: ti.i32, dt: float, rim_mass: float, rigid: ti.template(),
+                               ground: ti.template(), law: ti.template(), tire: ti.template(), soil: ti.template()):
     """kernel_tire_substeps for a GPU (CUDA): the same sub-steps by one block of
     TIRE_BLOCK threads, the nodes (and angles) strided over the threads, a block barrier
     between the phases that read what another thread wrote, and the rim's sums by a tree
@@ -441,6 +436,10 @@ def kernel_tire_substeps_block(
     memory is written with atomic minima, so nodes over one column in the same sub-step
     may see each other's update in any order (the serial kernel: in node order).
     """
+    nm = ti.static(tire.nm_kernel)
+    (prm, node_mass, u, ec, er, rim_inertia_body, gravity, rim_force_in, rim_torque_in, dof_held, dof_target,
+     drive_frame, X, V, W, R, pos, vel, d, dd, axis_c, axis_r, f_elem, f_contact,
+     contact_total_out) = ti.static(tire_fields(tire))
     ti.loop_config(block_dim=TIRE_BLOCK)
     for tid in range(TIRE_BLOCK):
         part = ti.simt.block.SharedArray((TIRE_BLOCK, SUMS), float)

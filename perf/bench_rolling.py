@@ -4,7 +4,10 @@
 1 m/s, 10 % slip, terrain every 2 ms, f32 (configs/scenarios/rolling_ltx.yaml).
 ``fast``: the same with the soil in 10 cells, updated every 10 ms, cutoff 1e-2
 (configs/scenarios/rolling_ltx_fast.yaml).  The rolling phase is timed after a warm-up
-that compiles every kernel, so the numbers are the steady cost.
+that compiles every kernel, so the numbers are the steady cost.  ``wall/sim`` is the run as
+users get it (the terrain update in one launch, nothing waited for); ``staged`` and the
+stage columns come from the same intervals run again with the loads, stress and
+compaction launched separately and each stage waited for (WheelRun time_stages).
 
     python -m perf.bench_rolling [--threads 1 2] [--seconds 2.0] [--precision f32] [--cases reference fast]
 """
@@ -32,28 +35,41 @@ def time_rolling(threads, precision, arch, seconds, overrides=(), case="referenc
     roll = sc.phases[-1].drivers
     run.place(roll)
     apply_drivers(run.tire, roll)
-    warm = int(round(0.3 / run.steps["terrain_dt"]))
-    for _ in range(warm):
-        run.interval(0, roll)
-    stages0 = dict(run.stage_s)
     n = int(round(seconds / run.steps["terrain_dt"]))
-    t0 = time.perf_counter()
+    for staged in (True, False):                # warm-up: compile both launch plans
+        run.time_stages = staged
+        for _ in range(int(round(0.15 / run.steps["terrain_dt"]))):
+            run.interval(0, roll)
+    backend.sync()
+    t0 = time.perf_counter()                    # the run as users get it: one terrain launch
     for _ in range(n):
         run.interval(0, roll)
     backend.sync()
     wall = time.perf_counter() - t0
+    # the profile: the same intervals again with each stage launched and waited for
+    run.time_stages = True
+    stages0 = dict(run.stage_s)
+    t0 = time.perf_counter()
+    for _ in range(n):
+        run.interval(0, roll)
+    backend.sync()
+    wall_staged = time.perf_counter() - t0
     sim = n * run.steps["terrain_dt"]
+    stages = [k for k in run.stage_s if k != "terrain"]
     return {"case": case, "threads": threads, "precision": precision, "arch": arch, "sim_s": sim, "wall_s": wall,
-            "wall_per_sim": wall / sim, "tire_dt_s": run.steps["dt"], "substeps_per_update": run.steps["n_sub"],
-            "stage_wall_per_sim": {k: (run.stage_s[k] - stages0[k]) / sim for k in run.stage_s}}
+            "wall_per_sim": wall / sim, "staged_wall_per_sim": wall_staged / sim, "tire_dt_s": run.steps["dt"],
+            "substeps_per_update": run.steps["n_sub"],
+            "stage_wall_per_sim": {k: (run.stage_s[k] - stages0[k]) / sim for k in stages}}
 
 
 def main(threads=(1, 2), precisions=("f32",), arch="cpu", seconds=2.0, out_dir=Path("perf/results"),
          cases=("reference", "fast")):
     rows = [time_rolling(th, p, arch, seconds, case=c) for c in cases for p in precisions for th in threads]
     stages = list(rows[0]["stage_wall_per_sim"])
-    header = f"{'case':9s} {'prec':4s} {'thr':>3s} {'wall/sim':>8s} " + " ".join(f"{s[:12]:>12s}" for s in stages)
+    header = f"{'case':9s} {'prec':4s} {'thr':>3s} {'wall/sim':>8s} {'staged':>8s} " \
+        + " ".join(f"{s[:12]:>12s}" for s in stages)
     print_table(header, [f"{r['case']:9s} {r['precision']:4s} {r['threads']:3d} {r['wall_per_sim']:8.2f} "
+                         f"{r['staged_wall_per_sim']:8.2f} "
                          + " ".join(f"{r['stage_wall_per_sim'][s]:12.3f}" for s in stages) for r in rows])
     return write_results(out_dir, "rolling", rows, {"scenarios": {c: CASES[c].name for c in cases}})
 
