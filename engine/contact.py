@@ -44,6 +44,16 @@ def node_contact_geometry(spec: TireSpec, n_alloc: int):
     return area, arc, side
 
 
+def ring_successors(spec: TireSpec, n_alloc: int) -> np.ndarray:
+    """Per node, the index of the next node of its ring (plane of the 3-layer tire, row of
+    a rigid wheel: ``masses_per_plane`` nodes each, in angle order); itself for padding."""
+    nm = spec.masses_per_plane
+    rings = 3 if spec.model == "lumped_3layer" else spec.nodes_across
+    n = np.arange(n_alloc)
+    nxt = (n // nm) * nm + (n % nm + 1) % nm
+    return np.where(n < rings * nm, nxt, n).astype(np.int32)
+
+
 def contact_parameters(soil: Soil, options: ContactOptions, spec: TireSpec, grid: TerrainGrid) -> np.ndarray:
     b = options.bekker_width_m or spec.width_m
     bk, sh = soil.bekker, soil.shear
@@ -94,6 +104,10 @@ class SoilContact(backend.StateBlock):
         self.node_area.from_numpy(area.astype(real))
         self.node_arc.from_numpy(arc.astype(real))
         self.node_side.from_numpy(side.astype(real))
+        # the next node of each node's ring (its neighbour along the tread), for the
+        # memory of the tread between them (kernels.contact.func_remember_tread)
+        self.node_next = ti.field(ti.i32, n_alloc)
+        self.node_next.from_numpy(ring_successors(spec, n_alloc))
         self.shear_disp, self.tau, self.acc_xy = vec2(), vec2(), vec2()
         self.pressure, self.acc_weight = ti.field(float, n_alloc), ti.field(float, n_alloc)
         self.acc_force = ti.Vector.field(3, float, n_alloc)

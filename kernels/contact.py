@@ -7,8 +7,11 @@
     prm            0-d vector, see the C_* indices below
     surface        (nx, ny) column surface height (m): the compacted terrain when
                    terrain feedback is on, zeros otherwise
-    lowest         (nx, ny) lowest node elevation ever reached over the column (m): the
-                   Bekker law's memory of its largest sinkage (Wong's unloading line)
+    lowest         (nx, ny) lowest elevation the tread surface has reached at the column
+                   centre (m): the Bekker law's memory of its largest sinkage (Wong's
+                   unloading line), written by func_remember_tread, read by bilinear
+                   interpolation at the node (func_column_value)
+    node_next      (N) i32 the next node of the node's ring (the tread runs between them)
     node_area, node_arc, node_side   (N) contact area, circumferential length, and
                    +1 / -1 for a left / right sidewall node (0 otherwise)
     shear_disp     (N) vec2 Janosi shear displacement (circumferential, lateral), m
@@ -74,44 +77,104 @@ def func_column(x, y, prm, nx: ti.i32, ny: ti.i32):
 
 
 @ti.func
-def func_surface_height(x, y, prm, surface):
-    """Bilinear surface height between column centres; 0 (undisturbed) off the grid."""
-    nx, ny = surface.shape[0], surface.shape[1]
+def func_column_value(x, y, prm, column_field):
+    """A per-column elevation (the surface, or the Bekker memory) at (x, y): bilinear
+    between column centres, 0 (undisturbed) off the grid."""
+    nx, ny = column_field.shape[0], column_field.shape[1]
     i0, j0, tx, ty = func_bilinear(x, y, prm[C_ORIGIN_X], prm[C_ORIGIN_Y], prm[C_DX])
     h = 0.0
     for a, b in ti.static(ti.ndrange(2, 2)):
         i = i0 + a
         j = j0 + b
         if 0 <= i < nx and 0 <= j < ny:
-            h += func_corner_weight(tx, ty, a, b) * surface[i, j]
+            h += func_corner_weight(tx, ty, a, b) * column_field[i, j]
     return h
 
 
 @ti.func
-def func_soil_force(n: ti.i32, p, v, Ec, Ey, Er, dt, soil: ti.template(), law: ti.template(),
+def func_remember_tread(p, q, half, prm, lowest, surface, nodes_parallel: ti.template()):
+    """The Bekker memory of the tread between two neighbouring nodes of a ring, p and q.
+
+    The memory is a point value at each column centre: the lowest elevation the tread
+    surface has reached there. The tread between the nodes is taken as straight, so
+    every column centre that the segment p-q spans along its main horizontal axis gets
+    the interpolated elevation; so do the columns within ``half`` (the node's half
+    width) across it. Only points below the column's surface are recorded.
+
+    Sampling the tread at column centres, and reading the memory back at a node by the
+    same bilinear rule (func_column_value), is what makes the memory independent of how
+    nodes and columns happen to line up. Before this, a node wrote its own elevation
+    over its whole column. A 40 mm column then carried the sinkage of the node behind
+    to the node ahead, which took it for reloading and lost its pressure. On 5 mm
+    columns, the centres between two node tracks were never written, so rear nodes
+    found virgin soil behind the wheel and pushed it forward.
+    """
+    if ti.min(p[2], q[2]) < 0.0:
+        d = q - p
+        if ti.abs(d[0]) >= ti.abs(d[1]):
+            func_remember_along(p, d, 0, half, prm, lowest, surface, nodes_parallel)
+        else:
+            func_remember_along(p, d, 1, half, prm, lowest, surface, nodes_parallel)
+
+
+@ti.func
+def func_remember_along(p, d, axis: ti.template(), half, prm, lowest, surface, nodes_parallel: ti.template()):
+    """func_remember_tread along horizontal axis ``axis`` (0: x, 1: y) of segment p + t d."""
+    a, b = ti.static(axis, 1 - axis)
+    spacing = prm[C_DX]
+    o_a = prm[C_ORIGIN_X + a]
+    o_b = prm[C_ORIGIN_X + b]
+    n_a, n_b = ti.static(lowest.shape[a], lowest.shape[b])
+    lo = ti.min(p[a], p[a] + d[a])
+    hi = ti.max(p[a], p[a] + d[a])
+    c_lo = ti.max(0, ti.cast(ti.ceil((lo - o_a) / spacing - 0.5), ti.i32))
+    c_hi = ti.min(n_a - 1, ti.cast(ti.floor((hi - o_a) / spacing - 0.5), ti.i32))
+    for c in range(c_lo, c_hi + 1):
+        t = 0.5
+        if ti.abs(d[a]) > 1e-12:
+            t = (o_a + (c + 0.5) * spacing - p[a]) / d[a]
+        z = p[2] + t * d[2]
+        if z < 0.0:         # (surfaces only sink: above z = 0 nothing is ever recorded)
+            across = p[b] + t * d[b]
+            k_lo = ti.cast(ti.ceil((across - half - o_b) / spacing - 0.5), ti.i32)
+            k_hi = ti.cast(ti.floor((across + half - o_b) / spacing - 0.5), ti.i32)
+            if k_hi < k_lo:              # narrower than a column: the one it lies on
+                k_lo = ti.cast(ti.floor((across - o_b) / spacing), ti.i32)
+                k_hi = k_lo
+            for k in range(ti.max(0, k_lo), ti.min(n_b - 1, k_hi) + 1):
+                i, j = c, k
+                if ti.static(axis == 1):
+                    i, j = k, c
+                if z < surface[i, j]:
+                    if ti.static(nodes_parallel):
+                        ti.atomic_min(lowest[i, j], z)
+                    else:
+                        lowest[i, j] = ti.min(lowest[i, j], z)
+
+
+@ti.func
+def func_soil_force(n: ti.i32, p, v, q, Ec, Ey, Er, dt, soil: ti.template(), law: ti.template(),
                     nodes_parallel: ti.template()):
-    """Force of the soil on node n (world); records the reaction for the terrain.
+    """Force of the soil on node n at p (world); records the reaction for the terrain and
+    (Bekker laws) the memory of the tread from p to q, the next node of its ring.
 
     ``nodes_parallel`` (static): the nodes run in parallel (a GPU block), so the columns'
     sinkage memory and the interval's peak pressure are updated atomically; the serial
     CPU step does without (a float atomic there costs more than the node's whole contact).
     """
     prm = soil.prm[None]
-    nx, ny = soil.lowest.shape[0], soil.lowest.shape[1]
     sigma = 0.0
     depth = 0.0
     H = 0.0
-    i, j, inside = func_column(p[0], p[1], prm, nx, ny)
     if p[2] < 0.0:        # compaction only lowers the surface (H <= 0): nodes above z = 0 are free
-        H = func_surface_height(p[0], p[1], prm, soil.surface)
+        H = func_column_value(p[0], p[1], prm, soil.surface)
         depth = H - p[2]                               # below the current surface
     if depth > 0.0:
         if ti.static(law == 0):
             sigma = ti.max(0.0, prm[C_KPEN] * depth - prm[C_CPEN] * v[2])
         else:
-            z_u = 0.0
-            if inside:
-                z_u = ti.max(0.0, H - soil.lowest[i, j])
+            # the largest sinkage the soil under the node has seen (func_remember_tread)
+            z_u = ti.max(0.0, H - func_column_value(p[0], p[1], prm, soil.lowest))
             k = prm[C_K]
             if depth >= z_u:                            # virgin loading
                 if ti.static(law == 2):
@@ -119,18 +182,6 @@ def func_soil_force(n: ti.i32, p, v, Ec, Ey, Er, dt, soil: ti.template(), law: t
                     if rate > prm[C_GRAHN_V0]:
                         k *= ti.pow(rate / prm[C_GRAHN_V0], prm[C_GRAHN_A])
                 sigma = k * ti.pow(depth, prm[C_N])
-                # the node bears on its whole width: every column under its footprint
-                # remembers the sinkage (not only the one under its centre line)
-                half = 0.5 * soil.node_area[n] / ti.max(soil.node_arc[n], 1e-12)
-                j_lo = ti.max(0, ti.cast(ti.floor((p[1] - half - prm[C_ORIGIN_Y]) / prm[C_DX] + 0.5), ti.i32))
-                j_hi = ti.min(ny - 1, ti.cast(ti.floor((p[1] + half - prm[C_ORIGIN_Y]) / prm[C_DX] - 0.5), ti.i32))
-                if 0 <= i < nx:
-                    for jj in range(j_lo, ti.max(j_lo, j_hi) + 1):
-                        if jj < ny:
-                            if ti.static(nodes_parallel):
-                                ti.atomic_min(soil.lowest[i, jj], p[2])
-                            else:
-                                soil.lowest[i, jj] = ti.min(soil.lowest[i, jj], p[2])
             else:                                       # Wong's unloading / reloading line
                 k_u = prm[C_K0] + prm[C_AU] * z_u
                 if k_u > 0.0 and prm[C_PLASTIC] == 0.0:
@@ -171,6 +222,9 @@ def func_soil_force(n: ti.i32, p, v, Ec, Ey, Er, dt, soil: ti.template(), law: t
         soil.shear_disp[n] = ti.Vector([0.0, 0.0])
     soil.pressure[n] = sigma
     soil.tau[n] = tau
+    if ti.static(law != 0):
+        half = 0.5 * soil.node_area[n] / ti.max(soil.node_arc[n], 1e-12)
+        func_remember_tread(p, q, half, prm, soil.lowest, soil.surface, nodes_parallel)
     return f
 
 

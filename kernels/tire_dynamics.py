@@ -298,7 +298,8 @@ def func_node_contact_step(n, fe, dt, Xs, Rs, g, rigid: ti.template(), ground: t
         fc = func_ground_force(pos[n], vel[n], prm)
     if ti.static(ground == GROUND_SOIL):
         Ec, Ey, Er = func_axes(Rs, axis_c, axis_r, n)
-        fc = ct.func_soil_force(n, pos[n], vel[n], Ec, Ey, Er, dt, soil, law, nodes_parallel)
+        fc = ct.func_soil_force(n, pos[n], vel[n], pos[soil.node_next[n]], Ec, Ey, Er, dt, soil, law,
+                                nodes_parallel)
     f_contact[n] = fc
     rel = pos[n] - Xs
     mc = rel.cross(fc)

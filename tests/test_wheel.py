@@ -213,3 +213,23 @@ def test_fast_preset_keeps_the_contact_and_the_soil_totals(repo, tmp_path):
         assert fast[key] == pytest.approx(ref[key], rel=0.01, abs=1.0 if key == "drawbar_pull_n" else 0.0), key
     assert fast["soil_energy_j"] == pytest.approx(ref["soil_energy_j"], rel=0.10)
     assert f_fast["density_change"].max() == pytest.approx(f_ref["density_change"].max(), rel=0.10)
+
+
+def test_contact_results_do_not_depend_on_the_column_spacing(repo, tmp_path):
+    """The Bekker memory samples the tread at column centres (kernels.contact
+    func_remember_tread), so drawbar pull, torque, sinkage and rut converge with the grid:
+    40 mm and 10 mm columns agree within 2 %.  With per-column node memory they differed by
+    16 % (DP), 8 % (torque) and 26 % (sinkage) on the reference case."""
+    res = {}
+    for dx in (0.04, 0.01):
+        res[dx] = wheel(repo, tmp_path, "rolling_ltx.yaml",
+                        ["coupling.terrain=false", "snapshot_times_s=[]", "run.precision=f32",
+                         f"terrain.spacing_m={dx}", "terrain.cells_per_column=2", "terrain.length_m=2.0"],
+                        name=f"dx_{dx:g}")
+    coarse, fine = res[0.04], res[0.01]
+    assert fine["drawbar_pull_n"] > 100.0 and fine["sinkage_m"] > 0.03
+    for key in ("drawbar_pull_n", "torque_nm", "sinkage_m"):
+        assert coarse[key] == pytest.approx(fine[key], rel=0.02), key
+    # the rut is read in one row of columns a fixed distance behind the axle: +-20 mm of
+    # placement on the coarse grid (it was 60 against 39 mm with the per-column memory)
+    assert coarse["rut_depth_m"] == pytest.approx(fine["rut_depth_m"], rel=0.05)
