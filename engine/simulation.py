@@ -2,11 +2,10 @@
 
 Per terrain interval (``coupling.terrain_dt_s``): one launch integrates the tire over
 ``n_sub`` sub-steps with soil contact in every sub-step (kernels.tire_dynamics with
-kernels.contact); one launch turns the reactions, averaged over the interval, into the
-terrain's load list; the terrain computes subsoil stress and compaction over the interval
-(one serial launch for the loads' reach, one stress launch per run of layers with the
-same nu, one compaction launch); one serial launch writes a diagnostics row on the device
-and adds the loads' surface work.  Nothing is copied to the host inside the loop except the
+kernels.contact); one launch (kernels.terrain_update) turns the reactions, averaged over
+the interval, into the terrain's load list and computes subsoil stress and compaction over
+the interval; one serial launch writes a diagnostics row on the device and adds the loads'
+surface work.  ``time_stages`` splits the terrain launch into its stages for profiling.  Nothing is copied to the host inside the loop except the
 diagnostics buffer, in chunks.
 
 Passes: every pass places the wheel at ``start_x_m`` and runs all phases on the terrain

@@ -6,11 +6,12 @@ bottom plus the sum of its cell heights, so ruts and rebound follow from the den
 law alone.  Soil properties vary with depth: each cell takes the layer that holds its
 *initial* centre depth.
 
-One :meth:`Terrain.update` = subsoil stress of the current loads (one launch for the
-loads' reach, then one direct-summation launch per run of layers with the same Froehlich
-nu, or the FFT path of engine.stress_fft: ``stress.method``, chosen by
+One :meth:`Terrain.update` = subsoil stress of the current loads (one launch: the loads'
+reach, then one direct-summation task per run of layers with the same Froehlich nu; or
+the FFT path of engine.stress_fft: ``stress.method``, chosen by
 :func:`choose_stress_method` under ``auto``) + one compaction launch over the columns in
-reach.  Nothing is copied to the host.
+reach; :meth:`Terrain.update_from_contact` does a wheel run's whole update, the contact's
+load list included, in one launch (kernels.terrain_update).  Nothing is copied to the host.
 
 Also here: :func:`subsoil_stress` and :func:`subsoil_stress_map`, the NumPy-in/NumPy-out
 public stress functions (points, and a force map by FFT).
@@ -174,7 +175,7 @@ class Terrain(backend.StateBlock):
         self.layer_index = np.array(layer_of_depths(soil, centre_depths), dtype=np.int32)
         layers = [soil.layers[n] for n in self.layer_index]
         self.nu_by_k = np.array([layer.froehlich_nu for layer in layers])
-        # runs of consecutive cells with the same nu: one stress launch each
+        # runs of consecutive cells with the same nu: one stress task each
         self.nu_groups: List[Tuple[int, int, float]] = []
         for k, nu in enumerate(self.nu_by_k):
             if self.nu_groups and self.nu_groups[-1][2] == nu:
@@ -216,7 +217,7 @@ class Terrain(backend.StateBlock):
         self.load_count = ti.field(ti.i32, ())
         self.bbox = ti.Vector.field(4, float, ())
         self.region = ti.Vector.field(4, ti.i32, 3)   # columns in reach: now, last update, the one before
-        self.stress_cap = ti.field(float, ())   # Pa; 0 = no cap (see kernel_stress_grid)
+        self.stress_cap = ti.field(float, ())   # Pa; 0 = no cap (see func_stress_grid)
         self.totals = ti.Vector.field(4, float, ())
 
         real = self.info.real_np

@@ -322,6 +322,13 @@ def func_node_contact_step(n, fe, dt, Xs, Rs, g, rigid: ti.template(), ground: t
 
 
 @ti.func
+def func_rim_applied(Vs, g, rim_mass, prm, rim_force_in, rim_torque_in):
+    """The rim's own force and torque of a sub-step, before the nodes' reactions: the
+    applied load, gravity and the dynamic-relaxation damping of its translation."""
+    return rim_force_in[None] + rim_mass * g - prm[PRM_GLOBAL_DAMP] * rim_mass * Vs, rim_torque_in[None]
+
+
+@ti.func
 def func_rim_step(F, T, dt, Xs, Vs, Ws, Rs, rim_mass, rim_inertia_body, prm, dof_held, dof_target, drive_frame,
                   X, V, W, R):
     """Rim translation and rotation under the sub-step's force F and torque T (the
@@ -390,8 +397,7 @@ def kernel_tire_substeps(n_sub: ti.i32, dt: float, rim_mass: float, rigid: ti.te
         if ti.static(not rigid):       # a rigid wheel's nodes were placed at the end of the last step
             func_deformations(nm, Xs, Vs, Ws, Rs, pos, vel, u, ec, er, axis_c, axis_r, d, dd)
             func_element_forces(nm, Rs, prm[None], axis_c, axis_r, d, dd, f_elem, False)
-        F = rim_force_in[None] + rim_mass * g - prm[None][PRM_GLOBAL_DAMP] * rim_mass * Vs
-        T = rim_torque_in[None]
+        F, T = func_rim_applied(Vs, g, rim_mass, prm[None], rim_force_in, rim_torque_in)
         ctot = ti.Vector([0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
         for n in range(n_nodes):
             c6, Fn, Tn = func_node_contact_step(n, f_elem[n], dt, Xs, Rs, g, rigid, ground, soil, law, False,
@@ -489,8 +495,7 @@ def kernel_tire_substeps_block(n_sub: ti.i32, dt: float, rim_mass: float, rigid:
                 ti.simt.block.sync()
                 stride //= 2
             if tid == 0:
-                F = rim_force_in[None] + rim_mass * g - p[PRM_GLOBAL_DAMP] * rim_mass * Vs
-                T = rim_torque_in[None]
+                F, T = func_rim_applied(Vs, g, rim_mass, p, rim_force_in, rim_torque_in)
                 F += ti.Vector([part[0, 6], part[0, 7], part[0, 8]])
                 T += ti.Vector([part[0, 9], part[0, 10], part[0, 11]])
                 contact_total_out[None] = ti.Vector([part[0, c] for c in ti.static(range(6))])
