@@ -229,6 +229,9 @@ def summary_screen(res) -> str:
     lines = [f"terratire {m['scenario']} on {s.get('soil', 'rigid ground')}: done",
              f"  sim time {m['sim_time_s']:.3g} s, wall {m['wall_time_s']:.3g} s, "
              f"wall/sim {m['real_time_factor']:.3g} ({m['arch']}, {m['threads']} threads, {m['precision']})"]
+    if m.get("steady_real_time_factor") is not None:
+        lines.append(f"  after the first interval ({m['first_interval_wall_s']:.3g} s, mostly compiling the kernels): "
+                     f"wall/sim {m['steady_real_time_factor']:.3g}")
     if m["scenario"] == "plate_load":
         for pl in s["plates"]:
             lines.append(f"  plate {pl['plate_size_m'] * 1e3:.0f} mm: max sinkage {pl['max_sinkage_m'] * 1e3:.2f} mm, "

@@ -19,7 +19,7 @@ import os
 import subprocess
 import tempfile
 from pathlib import Path
-from typing import Any, Dict, List, Optional, Sequence
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 import yaml
@@ -109,8 +109,16 @@ class RunDirectory:
         return path
 
 
-def meta_record(info, sim_time_s: float, wall_time_s: float, scenario: str, extra: Optional[Dict] = None):
-    """The ``meta.json`` record of a run."""
+def meta_record(info, sim_time_s: float, wall_time_s: float, scenario: str, extra: Optional[Dict] = None,
+                first_interval: Optional[Tuple[float, float]] = None):
+    """The ``meta.json`` record of a run.
+
+    ``first_interval`` = (wall s, simulated s) of a wheel run's first terrain interval,
+    which compiles every kernel (or loads it from Taichi's offline cache: seconds either
+    way).  With it the record adds ``first_interval_wall_s`` and
+    ``steady_real_time_factor``, wall/sim over the rest of the run: the rate a long run
+    approaches, which ``real_time_factor`` (the whole run) understates on short ones.
+    """
     import taichi as ti
 
     from engine import __version__
@@ -127,6 +135,11 @@ def meta_record(info, sim_time_s: float, wall_time_s: float, scenario: str, extr
         "wall_time_s": wall_time_s,
         "real_time_factor": wall_time_s / sim_time_s if sim_time_s > 0 else None,
     }
+    if first_interval is not None and first_interval[0] is not None:
+        first_wall, first_sim = first_interval
+        rest_sim = sim_time_s - first_sim
+        rec["first_interval_wall_s"] = first_wall
+        rec["steady_real_time_factor"] = (wall_time_s - first_wall) / rest_sim if rest_sim > 0 else None
     rec.update(extra or {})
     return rec
 

@@ -183,6 +183,7 @@ class WheelRun:
         progress = Progress(total_sim_s=total, quiet=self.quiet, label="wheel")
         snaps = sorted(sc.snapshot_times_s)
         wall0 = time.perf_counter()
+        first_interval_s = None
         pass_ends = []
         for p in range(sc.passes):
             self.place(sc.phases[0].drivers)
@@ -191,6 +192,11 @@ class WheelRun:
                 apply_drivers(self.tire, ph.drivers)
                 for n in range(max(1, int(round(ph.duration_s / self.steps["terrain_dt"])))):
                     self.interval(p, ph.drivers)
+                    if first_interval_s is None:
+                        # the first interval compiles every kernel (or loads it from Taichi's
+                        # offline cache): timed apart so the steady rate can be reported
+                        backend.sync()
+                        first_interval_s = time.perf_counter() - wall0
                     if n % CHECK_EVERY == CHECK_EVERY - 1:
                         self.check_finite()
                     t_pass += self.steps["terrain_dt"]
@@ -205,6 +211,7 @@ class WheelRun:
         progress.close()
         table = self.recorder.table()
         return {"timeseries": table, "pass_ends": pass_ends, "sim_time_s": self.t, "wall_time_s": wall,
+                "first_interval_wall_s": first_interval_s, "sim_per_interval_s": self.steps["terrain_dt"],
                 "stage_s": dict(self.stage_s)}
 
     # ------------------------------------------------------------------ results
@@ -262,6 +269,7 @@ def run_wheel(sc: WheelScenario, source: str = "<scenario>", quiet: bool = True)
         raise RuntimeError("the run diverged (non-finite sinkage or force); reduce tire_dt_s")
     return {"timeseries": res["timeseries"], "fields": sim.fields(), "snapshots": sim.snapshots,
             "summary": summary, "sim_time_s": res["sim_time_s"], "wall_time_s": res["wall_time_s"],
+            "first_interval_wall_s": res["first_interval_wall_s"], "sim_per_interval_s": res["sim_per_interval_s"],
             "n_steps": int(round(res["sim_time_s"] / sim.steps["dt"])), "sim": sim}
 
 

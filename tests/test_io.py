@@ -102,8 +102,23 @@ def test_summary_screen_names_the_headline_numbers(repo, tmp_path, capsys):
               "--set", "phases.1.duration_s=0.3", "--set", "figures=false", "--set", "vtk=false"])
     screen = capsys.readouterr().out
     assert rc == 0
-    for needle in ("drawbar pull", "sinkage", "tire dt", "files in"):
+    for needle in ("drawbar pull", "sinkage", "tire dt", "files in", "after the first interval"):
         assert needle in screen
+
+
+def test_progress_rate_leaves_out_the_first_step(monkeypatch):
+    """The live wall/sim counts from the end of the first step (the kernels' compilation)."""
+    import engine.progress as progress
+
+    now = [0.0]
+    bar = progress.Progress(total_sim_s=10.0, every=5, clock=lambda: now[0])
+    shown = []
+    monkeypatch.setattr(bar.bar, "set_postfix_str", lambda text, refresh=False: shown.append(text))
+    for step in range(10):                      # 1 s simulated each: the first takes 10 s, the rest 0.5 s
+        now[0] += 10.0 if step == 0 else 0.5
+        bar.advance(1.0)
+    bar.close()
+    assert shown and shown[-1] == "wall/sim 0.5"
 
 
 def test_risk_classes_follow_terranimo_bounds():

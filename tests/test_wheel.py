@@ -100,6 +100,11 @@ def test_soil_energy_is_bounded_by_the_work_of_the_contact_loads(repo, tmp_path)
     with np.load(tmp_path / "press" / "fields.npz") as f:
         assert np.all(f["density"] >= f["density_initial"] - 1e-6)
         assert f["rut_depth"].max() > 0.0
+    # the wheel run's meta splits off the first interval (the kernels' compilation)
+    m = run["meta"]
+    assert 0.0 < m["first_interval_wall_s"] < m["wall_time_s"]
+    rest_sim = m["sim_time_s"] - s["terrain_dt_s"]
+    assert m["steady_real_time_factor"] == pytest.approx((m["wall_time_s"] - m["first_interval_wall_s"]) / rest_sim)
 
 
 def test_a_dt_above_the_stability_limit_is_refused(repo, tmp_path, capsys):
