@@ -83,6 +83,15 @@ def cuda_available() -> bool:
         return False
 
 
+# Taichi's offline cache of compiled kernels (~/.cache/taichi) is capped at 100 MB by
+# default and trimmed by a quarter (least recently used) when it grows past that.  The
+# test suite alone writes about that much (every grid shape and option set compiles its
+# own kernels), so the main job's kernels were evicted and its first interval took 10-13
+# s of compilation instead of 2-3 s of cache loading.  512 MB keeps a user's scenarios,
+# sweeps and the tests cached together.
+OFFLINE_CACHE_BYTES = 512 * 1024 * 1024
+
+
 def init(arch: str = "cpu", threads: Optional[int] = None, precision: str = "f64",
          debug: bool = False, profile: bool = False) -> BackendInfo:
     """Start (or restart) Taichi and derive the dtypes.
@@ -119,7 +128,8 @@ def init(arch: str = "cpu", threads: Optional[int] = None, precision: str = "f64
         raise BackendError("arch=cuda requested but this Taichi build or machine has no CUDA device")
 
     real = ti.f64 if precision == "f64" else ti.f32
-    kwargs = dict(default_fp=real, default_ip=ti.i32, debug=debug, kernel_profiler=profile)
+    kwargs = dict(default_fp=real, default_ip=ti.i32, debug=debug, kernel_profiler=profile,
+                  offline_cache_max_size_of_files=OFFLINE_CACHE_BYTES)
     if "TI_LOG_LEVEL" not in os.environ:        # Taichi warns when both are given
         kwargs["log_level"] = os.environ.get("TERRATIRE_TI_LOG", "warn")
     if resolved == "cpu":

@@ -56,8 +56,7 @@ def subsoil_stress(load_xy, load_force, cell_xyz, nu: float) -> np.ndarray:
     if nu < 1.0:
         raise ValueError(f"nu must be >= 1, got {nu}")
     k_loads, m_cells = max(1, load_xy.shape[0]), cells.shape[0]
-    xy_f = ti.Vector.field(2, float, k_loads)
-    force_f = ti.Vector.field(3, float, k_loads)
+    xy_f, force_f = ks.load_fields(k_loads)
     count = ti.field(ti.i32, ())
     pts = ti.Vector.field(3, float, max(1, m_cells))
     out = ti.field(float, max(1, m_cells))
@@ -212,8 +211,7 @@ class Terrain(backend.StateBlock):
         self.fft = None
         if self.stress_method == "fft":
             self.fft = FFTStress(nx, ny, self.dx, centre_depths, self.nu_by_k, stress.kernel, self.info.real_np)
-        self.load_xy = ti.Vector.field(2, float, self.max_loads)
-        self.load_force = ti.Vector.field(3, float, self.max_loads)
+        self.load_xy, self.load_force = ks.load_fields(self.max_loads)   # SOA: see func_sum_loads
         self.load_count = ti.field(ti.i32, ())
         self.bbox = ti.Vector.field(4, float, ())
         self.region = ti.Vector.field(4, ti.i32, 3)   # columns in reach: now, last update, the one before

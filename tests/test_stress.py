@@ -80,7 +80,7 @@ def _stress_with_power(nu, q, pts, xy, force):
     from kernels import subsoil_stress as ks
 
     K, M = len(xy), len(pts)
-    xy_f, f_f = ti.Vector.field(2, float, K), ti.Vector.field(3, float, K)
+    xy_f, f_f = ks.load_fields(K)
     p_f, out = ti.Vector.field(3, float, M), ti.field(float, M)
     xy_f.from_numpy(xy)
     f_f.from_numpy(force)
