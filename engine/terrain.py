@@ -73,8 +73,9 @@ def subsoil_stress(load_xy, load_force, cell_xyz, nu: float) -> np.ndarray:
 
 # Cost model of the two stress paths on one CPU thread, from perf.bench_stress_fft on the
 # development machine (2-core Xeon, f32): seconds per load-cell pair of direct summation
-# and per butterfly of the transforms (each update: 3 forward + ceil(nz/2) inverse 2-D FFTs)
-DIRECT_S_PER_PAIR = 6e-10
+# and per butterfly of the transforms (each update: 3 forward + ceil(nz/2) inverse 2-D FFTs);
+# direct: 4.5-4.8e-10 s per pair since the SOA load layout (6e-10 before)
+DIRECT_S_PER_PAIR = 4.5e-10
 FFT_S_PER_BUTTERFLY = 1e-8
 
 
