@@ -190,7 +190,7 @@ class Terrain(backend.StateBlock):
         # the direct-summation task of each nu group, static in kernels.terrain_update:
         # (nu, 2 nu for a compile-time power or -1, cutoff factor, depth lanes, k0, k1)
         self.stress_groups = tuple((nu, ks.nu_quarters(nu), ks.cutoff_factor(nu, stress.cutoff),
-                                    ks.depth_lanes(k1 - k0), k0, k1) for k0, k1, nu in self.nu_groups)
+                                    ks.depth_lanes(k1 - k0), int(k0), int(k1)) for k0, k1, nu in self.nu_groups)
         f3 = lambda: ti.field(float, (nx, ny, nz))  # noqa: E731
         self.rho, self.rho_p, self.mass = f3(), f3(), f3()
         self.sigma_yield = f3()          # stress at which the virgin line reaches rho_p (a cache)

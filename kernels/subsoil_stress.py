@@ -175,7 +175,7 @@ def func_stress_grid(
     # Model:
     nu: float, q: ti.template(), cutoff_f: float, lanes: ti.template(),
     # Grid:
-    origin_x: float, origin_y: float, spacing: float, k_begin: ti.i32, k_end: ti.i32,
+    origin_x: float, origin_y: float, spacing: float, k_begin: ti.template(), k_end: ti.template(),
     depth_in: ti.template(),
     # Loads in:
     load_xy_in: ti.template(), load_force_in: ti.template(), count_in: ti.template(), bbox_in: ti.template(),
@@ -183,16 +183,18 @@ def func_stress_grid(
     # Out:
     sigma_out: ti.template(),
 ):
-    """sigma_z of the cells with layer index in [k_begin, k_end), cut off by influence.
+    """sigma_z of the cells with layer index in [k_begin, k_end) (static), cut off by influence.
 
     Parallel over the columns of region_in[0] (the loads' reach now) and region_in[1]
     (at the last update: set back to zero); every other cell already holds zero.  Each
     column sums ``lanes`` cells at a time as one vector (static, see depth_lanes), so
     the horizontal part of every load-cell pair is computed once per column block and
-    the depth lanes vectorise.  A block is skipped when the column lies beyond the reach
-    of its deepest cell, and a cell beyond its own reach (the column's distance from the
-    loads' box above ``cutoff_f`` x its depth) is set to zero as if its block had been
-    skipped.
+    the depth lanes vectorise.  The blocks of a column are unrolled at compile time: a
+    parallel loop over (column, block) cost 0.5 ms more per 128k cells in index
+    arithmetic and clamping (1.1 against 0.65 ms with one load, 3.3 against 2.6 ms with
+    33, one thread).  A block is skipped when the column lies beyond the reach of its
+    deepest cell, and a cell beyond its own reach (the column's distance from the loads'
+    box above ``cutoff_f`` x its depth) is set to zero as if its block had been skipped.
     ``depth_in[i, j, k]`` is the depth of the cell centre below its column's surface.
     Column (i, j) has its centre at ``origin + (i + 1/2, j + 1/2) * spacing``.
     ``cap_in[None] > 0`` caps the compressive stress at that value (seed 004 caps it at
@@ -203,23 +205,24 @@ def func_stress_grid(
     cap = cap_in[None]
     n_loads = count_in[None]
     u = func_union(region_in[0], region_in[1])
-    n_blocks = (k_end - k_begin + lanes - 1) // lanes
-    for i, j, blk in ti.ndrange((u[0], u[1]), (u[2], u[3]), n_blocks):
+    for i, j in ti.ndrange((u[0], u[1]), (u[2], u[3])):
         x = origin_x + (i + 0.5) * spacing
         y = origin_y + (j + 0.5) * spacing
         ox = ti.max(0.0, ti.max(bb[0] - x, x - bb[1]))
         oy = ti.max(0.0, ti.max(bb[2] - y, y - bb[3]))
-        k0 = k_begin + blk * lanes
-        z = ti.Vector([depth_in[i, j, ti.min(k0 + l, k_end - 1)] for l in ti.static(range(lanes))])
-        s = z * 0.0
         off2 = ox * ox + oy * oy
-        if n_loads > 0 and off2 <= (cutoff_f * z.max()) ** 2:
-            s = func_sum_loads(x, y, z, nu, q, load_xy_in, load_force_in, n_loads)
-            if cap > 0.0:
-                s = ti.min(s, cap)
-        for l in ti.static(range(lanes)):
-            if k0 + l < k_end:
-                # beyond its own depth's reach a cell is zero like the skipped blocks, so the
-                # cutoff does not depend on how the cells are blocked, and compaction can
-                # pass the cell by (it is quiet at zero stress)
-                sigma_out[i, j, k0 + l] = s[l] if off2 <= (cutoff_f * z[l]) ** 2 else 0.0
+        for blk in ti.static(range((k_end - k_begin + lanes - 1) // lanes)):
+            k0 = ti.static(k_begin + blk * lanes)
+            # the last block of a group may be short: its spare lanes repeat the last cell
+            z = ti.Vector([depth_in[i, j, min(k0 + l, k_end - 1)] for l in ti.static(range(lanes))])
+            s = z * 0.0
+            if n_loads > 0 and off2 <= (cutoff_f * z.max()) ** 2:
+                s = func_sum_loads(x, y, z, nu, q, load_xy_in, load_force_in, n_loads)
+                if cap > 0.0:
+                    s = ti.min(s, cap)
+            for l in ti.static(range(lanes)):
+                if ti.static(k0 + l < k_end):
+                    # beyond its own depth's reach a cell is zero like the skipped blocks, so
+                    # the cutoff does not depend on how the cells are blocked, and compaction
+                    # can pass the cell by (it is quiet at zero stress)
+                    sigma_out[i, j, k0 + l] = s[l] if off2 <= (cutoff_f * z[l]) ** 2 else 0.0
