@@ -230,7 +230,7 @@ def summary_screen(res) -> str:
              f"  sim time {m['sim_time_s']:.3g} s, wall {m['wall_time_s']:.3g} s, "
              f"wall/sim {m['real_time_factor']:.3g} ({m['arch']}, {m['threads']} threads, {m['precision']})"]
     if m.get("steady_real_time_factor") is not None:
-        lines.append(f"  after the first interval ({m['first_interval_wall_s']:.3g} s, mostly compiling the kernels): "
+        lines.append(f"  after the first interval ({m['first_interval_wall_s']:.3g} s, mostly compiling or loading the kernels): "
                      f"wall/sim {m['steady_real_time_factor']:.3g}")
     if m["scenario"] == "plate_load":
         for pl in s["plates"]:
