@@ -9,7 +9,7 @@ count is exact.  NumPy runs the same formula on the same inputs in the same proc
 ratio is measured in one run on one noisy machine.  Weak scaling (issue 5): nu = 4 on an
 80 x (40 threads) x 20 grid, efficiency = rate / (threads x 1-thread rate).
 
-    python -m perf.bench_stress [--quick] [--threads 1 2] [--precision f32 f64]
+    python -m perf.bench_stress [--quick] [--threads 1 2] [--precision f32 f64] [--nu 4 3.5 3.7]
 """
 from __future__ import annotations
 
@@ -140,5 +140,8 @@ def main(threads=(1, 2), precisions=("f32", "f64"), arch="cpu", quick=False, out
 
 
 if __name__ == "__main__":
-    a = standard_parser(__doc__).parse_args()
-    main(a.threads, a.precision, a.arch, a.quick, a.out)
+    ap = standard_parser(__doc__)
+    ap.add_argument("--nu", type=float, nargs="+", default=[4.0, 3.5, 3.7],
+                    help="Froehlich factors of the strong-scaling cases (3.7: the general ti.pow path)")
+    a = ap.parse_args()
+    main(a.threads, a.precision, a.arch, a.quick, a.out, tuple(a.nu))

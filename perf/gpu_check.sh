@@ -13,6 +13,7 @@ cd "$(dirname "$0")/.."
 DEST="${1:-${OUT:-perf/results/gpu}}"
 ARCH="${GPU_CHECK_ARCH:-cuda}"
 OUT=perf/results/gpu
+rm -rf "$OUT"          # the table reads every JSON here: none may be left from an earlier run
 mkdir -p "$OUT" "$DEST"
 exec > >(tee "$OUT/gpu_check.log") 2>&1
 export TI_LOG_LEVEL=error PYTHONUNBUFFERED=1
@@ -28,7 +29,9 @@ echo "== tests on $ARCH"
 timeout 150 python -m pytest -q -p no:cacheprovider --backend "$ARCH" tests/test_stress.py tests/test_stress_fft.py tests/test_compaction.py tests/test_tire.py \
     -k "not calibrated" 2>&1 | tail -5 | tee "$OUT/tests.txt"
 echo "== benchmarks on $ARCH"
-timeout 90 python -m perf.bench_stress --arch "$ARCH" --threads 1 --precision f32 f64 --out "$OUT" > "$OUT/stress.txt" 2>&1
+# nu = 4 and 3.5 only: the general-pow case (3.7) doubled the run and timed out in the CPU dry run
+timeout 120 python -m perf.bench_stress --arch "$ARCH" --threads 1 --precision f32 f64 --nu 4 3.5 --out "$OUT" \
+    > "$OUT/stress.txt" 2>&1
 timeout 60 python -m perf.bench_stress_fft --arch "$ARCH" --threads 1 --precision f32 --quick --out "$OUT" \
     > "$OUT/stress_fft.txt" 2>&1
 timeout 40 python -m perf.bench_compaction --arch "$ARCH" --threads 1 --precision f32 f64 --quick --out "$OUT" \
@@ -57,6 +60,8 @@ for name, label, key, unit in TABLE:
     if p.is_file():
         for r in json.loads(p.read_text())["rows"]:
             print(f"{label(r):44s} {r[key]:12.4g} {unit}")
+    else:                     # timed out or failed: say so rather than leave the rows out
+        print(f"{name + ' benchmark':44s} {'no result':>12s} (see {name}.txt)")
 PY
 tar czf "$DEST/gpu_results.tgz" -C "$OUT" . 2>/dev/null
 cp "$OUT/table.txt" "$DEST/table.txt" 2>/dev/null
