@@ -26,7 +26,6 @@ class Progress:
         self.every = max(1, int(every))
         self._pending = 0.0
         self._count = 0
-        self._t0 = clock()
         self._sim = 0.0
         self._first = None          # (wall, sim) at the end of the first step
         self.bar = None

@@ -80,8 +80,8 @@ def run_scenario(path, overrides: Optional[List[str]] = None, out: Optional[Path
     for name, arrays in extra_npz.items():
         run_dir.write_npz(name, arrays)
     run_dir.write_json("summary.json", summary)
-    first = (res["first_interval_wall_s"], res["sim_per_interval_s"]) if "first_interval_wall_s" in res else None
-    meta = meta_record(info, res["sim_time_s"], res["wall_time_s"], sc.kind, {"steps": res["n_steps"]}, first)
+    meta = meta_record(info, res["sim_time_s"], res["wall_time_s"], sc.kind, {"steps": res["n_steps"]},
+                       res.get("first_interval"))
     run_dir.write_json("meta.json", meta)
     if sc.figures:
         plot_run(run_dir, sc.kind, summary, res["timeseries"], res["fields"], res.get("snapshots"))

@@ -211,8 +211,7 @@ class WheelRun:
         progress.close()
         table = self.recorder.table()
         return {"timeseries": table, "pass_ends": pass_ends, "sim_time_s": self.t, "wall_time_s": wall,
-                "first_interval_wall_s": first_interval_s, "sim_per_interval_s": self.steps["terrain_dt"],
-                "stage_s": dict(self.stage_s)}
+                "first_interval": (first_interval_s, self.steps["terrain_dt"]), "stage_s": dict(self.stage_s)}
 
     # ------------------------------------------------------------------ results
     def fields(self) -> Dict[str, np.ndarray]:
@@ -269,7 +268,7 @@ def run_wheel(sc: WheelScenario, source: str = "<scenario>", quiet: bool = True)
         raise RuntimeError("the run diverged (non-finite sinkage or force); reduce tire_dt_s")
     return {"timeseries": res["timeseries"], "fields": sim.fields(), "snapshots": sim.snapshots,
             "summary": summary, "sim_time_s": res["sim_time_s"], "wall_time_s": res["wall_time_s"],
-            "first_interval_wall_s": res["first_interval_wall_s"], "sim_per_interval_s": res["sim_per_interval_s"],
+            "first_interval": res["first_interval"],
             "n_steps": int(round(res["sim_time_s"] / sim.steps["dt"])), "sim": sim}
 
 
