@@ -67,5 +67,5 @@ def write_tire_file(path, spec: TireSpec, source=None) -> None:
     for f, m, d in zip(cal.get("loads_n", []), cal.get("measured_deflection_m", []),
                        cal.get("model_deflection_m", [])):
         head.append(f"#   {f:.1f} N: measured {m * 1e3:.2f} mm, model {d * 1e3:.2f} mm")
-    body = yaml.safe_dump(_jsonable(spec.model_dump()), sort_keys=False)
+    body = yaml.safe_dump(_jsonable(spec.model_dump(exclude_none=True)), sort_keys=False)   # no bending: null
     _atomic_bytes(Path(path), ("\n".join(head) + "\n" + body).encode())

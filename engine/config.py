@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any, Dict, List, Literal, Optional, Tuple, Union
+from typing import Annotated, Any, Dict, List, Literal, Optional, Tuple, Union
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 # ConfigError, the YAML loader and CONFIG_ROOT live in yaml_io so that engine.tir can use them
 # without importing this module (which imports tir): re-exported here for every other caller.
@@ -43,10 +43,15 @@ class Strict(BaseModel):
 PosFloat = Field(gt=0.0)
 
 
-def all_positive(values: List[float], message: str) -> List[float]:
-    if any(v <= 0.0 for v in values):
-        raise ValueError(message)
-    return values
+def Bounded(lo: Optional[float] = None, hi: Optional[float] = None, lo_open: bool = True):
+    """A float list item's range: ``List[Bounded(0, 1e8)]`` refuses each item outside it,
+    with the item's index in the error's key (``load.peak_pressures_pa.1``)."""
+    kw: Dict[str, float] = {}
+    if lo is not None:
+        kw["gt" if lo_open else "ge"] = lo
+    if hi is not None:
+        kw["le"] = hi
+    return Annotated[float, Field(**kw)]
 
 
 class CompressionLaw(Strict):
@@ -59,22 +64,30 @@ class CompressionLaw(Strict):
     law: Literal["larson"] = Field("larson", description="the compression law: larson (this one, driven by "
                                                          "sigma_z, the default) or osullivan_robertson "
                                                          "(OSullivanRobertsonLaw, driven by the mean normal stress)")
-    rho_k_kg_m3: float = Field(gt=0.0, description="bulk density rho_k on the virgin compression line at the "
-                                                   "reference stress sigma_k and saturation S_k, kg/m^3")
-    sigma_k_pa: float = Field(100e3, gt=0.0, description="reference stress sigma_k of rho_k, Pa (usually 100 kPa)")
-    index_c_kg_m3: float = Field(gt=0.0, description="compression index C: density gained per tenfold stress "
-                                                     "on the virgin line, kg/m^3")
-    recompression_index_kg_m3: float = Field(gt=0.0, description="recompression index C_s of the elastic "
-                                                                 "line C_s log10(1 + sigma / sigma_s), kg/m^3 (< C)")
-    elastic_offset_pa: float = Field(10e3, gt=0.0, description="sigma_s of the elastic line "
+    rho_k_kg_m3: float = Field(gt=0.0, le=3000.0, description="bulk density rho_k on the virgin compression line at "
+                                                              "the reference stress sigma_k and saturation S_k, "
+                                                              "kg/m^3; plausible 900-2200, refused above 3000 (beyond "
+                                                              "any particle density)")
+    sigma_k_pa: float = Field(100e3, gt=0.0, le=1e8, description="reference stress sigma_k of rho_k, Pa (usually 100 "
+                                                                 "kPa) (refused above 100 MPa)")
+    index_c_kg_m3: float = Field(gt=0.0, le=10000.0, description="compression index C: density gained per tenfold "
+                                                                 "stress on the virgin line, kg/m^3; plausible "
+                                                                 "50-1000, refused above 10000")
+    recompression_index_kg_m3: float = Field(gt=0.0, le=10000.0, description="recompression index C_s of the elastic "
+                                                                             "line C_s log10(1 + sigma / sigma_s), "
+                                                                             "kg/m^3 (< C); refused above 10000")
+    elastic_offset_pa: float = Field(10e3, gt=0.0, le=1e8, description="sigma_s of the elastic line "
                                                          "C_s log10(1 + sigma / sigma_s): keeps it finite at zero "
-                                                         "stress, Pa")
-    saturation_slope_kg_m3: float = Field(0.0, description="S_T, slope of rho_k against the degree of "
-                                                              "saturation, kg/m^3 (no published value)")
+                                                         "stress, Pa; refused above 100 MPa")
+    saturation_slope_kg_m3: float = Field(0.0, ge=-10000.0, le=10000.0, description="S_T, slope of rho_k against the "
+                                                                                    "degree of saturation, kg/m^3 (no "
+                                                                                    "published value); refused beyond "
+                                                                                    "+-10000")
     saturation_ref: float = Field(0.5, ge=0.0, le=1.0, description="S_k, degree of saturation at "
                                                               "which rho_k holds (-)")
-    tau_s: float = Field(0.05, ge=0.0, description="relaxation time tau of the plastic density "
-                                               "towards its target, s (0: instantaneous; no published value)")
+    tau_s: float = Field(0.05, ge=0.0, le=3600.0, description="relaxation time tau of the plastic density towards its "
+                                                              "target, s (0: instantaneous; no published value); "
+                                                              "refused above 3600 s")
 
     @model_validator(mode="after")
     def _cs_below_c(self):
@@ -97,21 +110,25 @@ class OSullivanRobertsonLaw(Strict):
     """
 
     law: Literal["osullivan_robertson"] = Field(description="selects this law (the layer's compression.law)")
-    particle_density_kg_m3: float = Field(2650.0, gt=0.0, description="particle density rho_s of v = rho_s / rho, "
-                                                                     "kg/m^3 (2650: quartz, the usual value for "
-                                                                     "mineral soils)")
-    n_vcl: float = Field(gt=1.0, description="N: specific volume on the virgin compression line at p = 1 kPa (-)")
-    lambda_vcl: float = Field(gt=0.0, description="lambda: compression index, slope of the VCL "
-                                                  "v = N - lambda ln p (-)")
-    kappa: float = Field(gt=0.0, description="kappa: recompression index, slope of the recompression lines "
-                                             "v = v_u - kappa ln p (-, < lambda)")
-    kappa2: Optional[float] = Field(None, gt=0.0, description="kappa2: slope of the transitional line from the "
+    particle_density_kg_m3: float = Field(2650.0, ge=1000.0, le=4000.0, description="particle density rho_s of v = "
+                                                                                    "rho_s / rho, kg/m^3 (2650: "
+                                                                                    "quartz, the usual value for "
+                                                                                    "mineral soils); 1000-4000 "
+                                                                                    "(organic soils to iron oxides)")
+    n_vcl: float = Field(gt=1.0, le=10.0, description="N: specific volume on the virgin compression line at p = 1 kPa "
+                                                      "(-); plausible 1.5-4, refused above 10")
+    lambda_vcl: float = Field(gt=0.0, le=2.0, description="lambda: compression index, slope of the VCL "
+                                                  "v = N - lambda ln p (-); plausible 0.02-0.3, refused above 2")
+    kappa: float = Field(gt=0.0, le=1.0, description="kappa: recompression index, slope of the recompression lines "
+                                             "v = v_u - kappa ln p (-, < lambda); refused above 1")
+    kappa2: Optional[float] = Field(None, gt=0.0, le=2.0, description="kappa2: slope of the transitional line from the "
                                                               "yield line to the VCL (-); default "
                                                               "sqrt(lambda kappa) (O'Sullivan & Robertson 1996); "
-                                                              "kappa < kappa2 < lambda")
-    m: float = Field(1.3, gt=0.0, description="the yield line's distance below the VCL, in units of lambda: "
-                                             "v = N - lambda m - lambda ln p (-); 1.3 O'Sullivan & Robertson; "
-                                             "0.69 puts first yield at 0.5 sigma_pc, as Terranimo does")
+                                                              "kappa < kappa2 < lambda; refused above 2")
+    m: float = Field(1.3, gt=0.0, le=10.0, description="the yield line's distance below the VCL, in units of lambda: v"
+                                                       " = N - lambda m - lambda ln p (-); 1.3 O'Sullivan & Robertson;"
+                                                       " 0.69 puts first yield at 0.5 sigma_pc, as Terranimo does; "
+                                                       "refused above 10")
     horizontal_stress_ratio: float = Field(0.5, ge=0.0, le=3.0, description="K, horizontal over vertical stress, "
                                                                           "of p = sigma_z (1 + 2 K) / 3 (-); "
                                                                           "0.5: Jaky's K0 = 1 - sin(phi) at "
@@ -122,8 +139,8 @@ class OSullivanRobertsonLaw(Strict):
     # depth (0.5 at nu = 4, 0.33 at nu = 5) and K -> 0 deep under a narrow load.  A constant K
     # is the engine's simplification of that tensor sum: set it per soil (Jaky's with the
     # soil's phi, or 1 / (nu - 2)).
-    tau_s: float = Field(0.0, ge=0.0, description="relaxation time tau of the plastic density towards its "
-                                              "target, s (0: instantaneous, the published law)")
+    tau_s: float = Field(0.0, ge=0.0, le=3600.0, description="relaxation time tau of the plastic density towards its "
+                                              "target, s (0: instantaneous, the published law); refused above 3600 s")
 
     @property
     def kappa2_value(self) -> float:
@@ -141,12 +158,15 @@ class OSullivanRobertsonLaw(Strict):
 class SoilLayer(Strict):
     """A horizontal soil layer; the last one extends to the bottom of the grid."""
 
-    thickness_m: Optional[float] = Field(None, gt=0.0, description="layer thickness, m; required for every layer "
-                                                                  "but the last, which extends to the grid bottom")
+    thickness_m: Optional[float] = Field(None, gt=0.0, le=100.0, description="layer thickness, m; required for every "
+                                                                             "layer but the last, which extends to the"
+                                                                             " grid bottom; refused above 100 m")
     froehlich_nu: float = Field(ge=1.0, le=12.0, description="Froehlich concentration factor nu "
                                                             "(-): 3 elastic/very hard, 4 hard/dry, 5 firm/moist, "
                                                             "6 soft/wet; larger nu concentrates stress under the load")
-    density_kg_m3: float = Field(gt=0.0, description="initial bulk density rho_0, kg/m^3")
+    density_kg_m3: float = Field(gt=0.0, le=3000.0, description="initial bulk density rho_0, kg/m^3; plausible "
+                                                                "800-2000, refused above 3000 (beyond any particle "
+                                                                "density)")
     saturation: float = Field(0.5, ge=0.0, le=1.0, description="degree of saturation S_1 (-)")
     compression: Union[CompressionLaw, OSullivanRobertsonLaw] = Field(
         discriminator="law", description="the layer's compression law, chosen by its law key: larson "
@@ -176,31 +196,37 @@ class SoilLayer(Strict):
 class Bekker(Strict):
     """Bekker pressure-sinkage p = (k_c / b + k_phi) z^n (SI: N/m^(n+1), N/m^(n+2))."""
 
-    n: float = Field(gt=0.0, description="sinkage exponent n of p = (k_c / b + k_phi) z^n (-)")
-    k_c: float = Field(ge=0.0, description="cohesive modulus k_c, N/m^(n+1)")
-    k_phi: float = Field(ge=0.0, description="frictional modulus k_phi, N/m^(n+2)")
-    k0_pa_m: float = Field(0.0, ge=0.0, description="k0 of Wong's unloading modulus "
-                                                        "k_u = k0 + A_u z_u, Pa/m (k_u = 0: no rebound)")
-    au_pa_m2: float = Field(0.0, ge=0.0, description="A_u of Wong's unloading modulus k_u = k0 + A_u z_u, "
-                                                     "Pa/m^2 (z_u: the largest sinkage reached)")
+    n: float = Field(gt=0.0, le=3.0, description="sinkage exponent n of p = (k_c / b + k_phi) z^n (-); plausible "
+                                                 "0.3-1.5, refused above 3")
+    k_c: float = Field(ge=0.0, le=1e9, description="cohesive modulus k_c, N/m^(n+1); plausible 0-1e6, refused above "
+                                                   "1e9")
+    k_phi: float = Field(ge=0.0, le=1e11, description="frictional modulus k_phi, N/m^(n+2); plausible 1e5-1e8, refused"
+                                                      " above 1e11")
+    k0_pa_m: float = Field(0.0, ge=0.0, le=1e12, description="k0 of Wong's unloading modulus k_u = k0 + A_u z_u, Pa/m "
+                                                             "(k_u = 0: no rebound); refused above 1e12")
+    au_pa_m2: float = Field(0.0, ge=0.0, le=1e14, description="A_u of Wong's unloading modulus k_u = k0 + A_u z_u, "
+                                                     "Pa/m^2 (z_u: the largest sinkage reached); refused above 1e14")
 
 
 class Shear(Strict):
     """Mohr-Coulomb and Janosi-Hanamoto shear parameters."""
 
-    cohesion_pa: float = Field(ge=0.0, description="cohesion c of the Mohr-Coulomb envelope "
-                                                    "tau_max = c + sigma tan(phi), Pa")
+    cohesion_pa: float = Field(ge=0.0, le=1e7, description="cohesion c of the Mohr-Coulomb envelope tau_max = c + "
+                                                           "sigma tan(phi), Pa; plausible 0-100 kPa, refused above 10 "
+                                                           "MPa")
     friction_angle_deg: float = Field(ge=0.0, lt=90.0, description="internal friction angle phi, deg")
-    janosi_kx_m: float = Field(gt=0.0, description="Janosi-Hanamoto shear deformation modulus K_x, "
-                                                   "circumferential, m")
-    janosi_ky_m: float = Field(gt=0.0, description="Janosi-Hanamoto shear deformation modulus K_y, lateral, m")
+    janosi_kx_m: float = Field(gt=0.0, le=1.0, description="Janosi-Hanamoto shear deformation modulus K_x, "
+                                                   "circumferential, m; plausible 0.005-0.05, refused above 1 m")
+    janosi_ky_m: float = Field(gt=0.0, le=1.0, description="Janosi-Hanamoto shear deformation modulus K_y, lateral, m;"
+                                                           " plausible 0.005-0.05, refused above 1 m")
 
 
 class SoilCalibrationPoint(Strict):
     """One plate size and pressure of a soil calibration: grid against Bekker sinkage."""
 
-    plate_size_m: float = Field(gt=0.0, description="plate size b (radius of a circular plate), m")
-    pressure_pa: float = Field(gt=0.0, description="plate pressure, Pa")
+    plate_size_m: float = Field(gt=0.0, le=10.0, description="plate size b (radius of a circular plate), m; refused "
+                                                             "above 10 m")
+    pressure_pa: float = Field(gt=0.0, le=1e8, description="plate pressure, Pa; refused above 100 MPa")
     grid_sinkage_m: float = Field(description="the grid's quasi-static plate sinkage (engine.plate), m")
     bekker_sinkage_m: float = Field(description="(p / (k_c / b + k_phi))^(1/n), m")
     error: float = Field(description="grid / Bekker - 1 (-)")
@@ -217,10 +243,13 @@ class SoilCalibration(Strict):
     target: str = Field(description="what the fit had to reach")
     max_error: float = Field(ge=0.0, description="largest |grid / Bekker - 1| over the points (-)")
     parameters: List[str] = Field(default_factory=list, description="the keys fitted")
-    plate_sizes_m: List[float] = Field(min_length=1, description="plate sizes of the fit, m")
-    fit_pressures_pa: List[float] = Field(min_length=1, description="pressures of the fit, Pa")
-    grid_spacing_m: float = Field(gt=0.0, description="column spacing of the fit's grid, m")
-    grid_depth_m: float = Field(gt=0.0, description="depth of the fit's grid, m")
+    plate_sizes_m: List[Bounded(0.0, 10.0)] = Field(min_length=1, description="plate sizes of the fit, m (each "
+                                                                              "> 0, <= 10)")
+    fit_pressures_pa: List[Bounded(0.0, 1e8)] = Field(min_length=1, description="pressures of the fit, Pa (each > 0, "
+                                                                                "<= 1e8)")
+    grid_spacing_m: float = Field(gt=0.0, le=10.0, description="column spacing of the fit's grid, m; refused above 10 "
+                                                               "m")
+    grid_depth_m: float = Field(gt=0.0, le=100.0, description="depth of the fit's grid, m; refused above 100 m")
     grid_cells_per_column: int = Field(ge=1, description="cells per column of the fit's grid")
     points: List[SoilCalibrationPoint] = Field(default_factory=list, description="fit quality per size, pressure")
 
@@ -250,14 +279,16 @@ class Soil(Strict):
 class TerrainGrid(Strict):
     """The soil-column grid: nx x ny columns of ``cells_per_column`` cells."""
 
-    length_m: float = Field(gt=0.0, description="grid extent along x, m")
-    width_m: float = Field(gt=0.0, description="grid extent along y, m")
-    spacing_m: float = Field(gt=0.0, description="column spacing dx = dy, m (square columns)")
-    depth_m: float = Field(gt=0.0, description="soil depth modelled below z = 0, m")
+    length_m: float = Field(gt=0.0, le=1000.0, description="grid extent along x, m; refused above 1000 m")
+    width_m: float = Field(gt=0.0, le=1000.0, description="grid extent along y, m; refused above 1000 m")
+    spacing_m: float = Field(gt=0.0, ge=1e-4, le=10.0, description="column spacing dx = dy, m (square columns); 0.1 mm"
+                                                                   " to 10 m (a grid larger than the machine's memory "
+                                                                   "is refused before the run)")
+    depth_m: float = Field(gt=0.0, le=100.0, description="soil depth modelled below z = 0, m; refused above 100 m")
     cells_per_column: int = Field(ge=1, le=400, description="cells per column, all of initial height "
                                                              "depth_m / cells_per_column")
-    origin_m: Optional[List[float]] = Field(
-        None, min_length=2, max_length=2, description="(x, y) of the grid corner, m; default: "
+    origin_m: Optional[List[Bounded(-1e4, 1e4, lo_open=False)]] = Field(
+        None, min_length=2, max_length=2, description="(x, y) of the grid corner, m (each within +-10 km); default: "
                                                  "centred on (0, 0)")
 
     @property
@@ -297,27 +328,58 @@ class StressOptions(Strict):
 class Elements(Strict):
     """Element stiffness (N/m) k1..k8 and damping c1..c7 as fractions of stiffness."""
 
-    k1: float = Field(gt=0.0, description="rim-sidewall radial stiffness, N/m")
-    k2: float = Field(gt=0.0, description="rim-sidewall circumferential stiffness, N/m")
-    k3: float = Field(gt=0.0, description="in-plane bending: neighbours' radial deformation difference, N/m")
-    k4: float = Field(gt=0.0, description="in-plane stretch: neighbours' circumferential deformation difference, N/m")
-    k5: float = Field(gt=0.0, description="sidewall-belt lateral deformation difference, N/m")
-    k6: float = Field(gt=0.0, description="sidewall-belt radial deformation difference, N/m")
-    k7: float = Field(gt=0.0, description="rim-sidewall lateral stiffness, N/m")
-    k8: float = Field(gt=0.0, description="sidewall-belt circumferential deformation difference, N/m")
-    c_fraction: List[float] = Field(min_length=7, max_length=7,
-                                    description="c1..c7 as fractions of k1, k2, k3, k4, k5, k6, k7, "
-                                                "s (thesis Table 3-1); each damper acts beside its own spring")
+    k1: float = Field(gt=0.0, le=1e12, description="rim-sidewall radial stiffness, N/m; refused above 1e12")
+    k2: float = Field(gt=0.0, le=1e12, description="rim-sidewall circumferential stiffness, N/m; refused above 1e12")
+    k3: float = Field(gt=0.0, le=1e12, description="in-plane bending: neighbours' radial deformation difference, N/m; "
+                                                   "refused above 1e12")
+    k4: float = Field(gt=0.0, le=1e12, description="in-plane stretch: neighbours' circumferential deformation "
+                                                   "difference, N/m; refused above 1e12")
+    k5: float = Field(gt=0.0, le=1e12, description="sidewall-belt lateral deformation difference, N/m; refused above "
+                                                   "1e12")
+    k6: float = Field(gt=0.0, le=1e12, description="sidewall-belt radial deformation difference, N/m; refused above "
+                                                   "1e12")
+    k7: float = Field(gt=0.0, le=1e12, description="rim-sidewall lateral stiffness, N/m; refused above 1e12")
+    k8: float = Field(gt=0.0, le=1e12, description="sidewall-belt circumferential deformation difference, N/m; refused"
+                                                   " above 1e12")
+    c_fraction: List[Bounded(0.0, 1.0, lo_open=False)] = Field(
+        min_length=7, max_length=7, description="c1..c7 as fractions of k1, k2, k3, k4, k5, k6, k7, s (thesis Table "
+                                                "3-1; each 0-1 s, plausible 0.005-0.1); each damper acts beside its "
+                                                "own spring")
+
+
+class ElementScale(Strict):
+    """Per-element multipliers of a lumped tire's stiffness and damping (``calibrate`` fits ``rim``)."""
+
+    rim: float = Field(1.0, gt=0.0, le=1e4, description="scales k1 k2 (and k7 unless lateral is given) (-; > 0, "
+                                                       "refused above 1e4)")
+    ring: float = Field(1.0, gt=0.0, le=1e4, description="scales k4 k5 k6 k8 (and k3 unless bending is given) "
+                                                        "(-; > 0, refused above 1e4)")
+    bending: Optional[float] = Field(None, gt=0.0, le=1e4, description="scales k3 (-; default: ring)")
+    lateral: Optional[float] = Field(None, gt=0.0, le=1e4, description="scales k7 (-; default: rim)")
+
+    def get(self, key: str, default: Optional[float] = None) -> Optional[float]:
+        """``scale.get("bending", ring)`` as on the mapping this model replaced."""
+        value = getattr(self, key) if key in type(self).model_fields else None
+        return default if value is None else value
+
+    def __getitem__(self, key: str) -> float:
+        if key not in type(self).model_fields or getattr(self, key) is None:
+            raise KeyError(key)
+        return getattr(self, key)
 
 
 class GroundContact(Strict):
     """Rigid-ground penalty contact per node."""
 
-    stiffness_n_m: float = Field(2e6, gt=0.0, description="rigid-ground penalty stiffness per node, N/m")
-    damping_n_s_m: float = Field(300.0, ge=0.0, description="rigid-ground damping per node, N s/m")
-    friction: float = Field(0.8, ge=0.0, description="Coulomb friction coefficient mu (-)")
-    friction_regularisation_m_s: float = Field(1e-3, gt=0.0, description="sliding speed below which friction "
-                                                                         "is viscous (mu F_n v / v_reg), m/s")
+    stiffness_n_m: float = Field(2e6, gt=0.0, le=1e12, description="rigid-ground penalty stiffness per node, N/m; "
+                                                                   "refused above 1e12")
+    damping_n_s_m: float = Field(300.0, ge=0.0, le=1e9, description="rigid-ground damping per node, N s/m; refused "
+                                                                    "above 1e9")
+    friction: float = Field(0.8, ge=0.0, le=5.0, description="Coulomb friction coefficient mu (-); plausible 0.3-1.2, "
+                                                             "refused above 5")
+    friction_regularisation_m_s: float = Field(1e-3, gt=0.0, le=10.0, description="sliding speed below which friction "
+                                                                                  "is viscous (mu F_n v / v_reg), m/s;"
+                                                                                  " refused above 10 m/s")
 
 
 class TireSpec(Strict):
@@ -329,24 +391,30 @@ class TireSpec(Strict):
                     "rigid: a rigid cylinder sampled by nodes, optionally with lugs")
     description: str = Field("", description="free text about the tire (not used by the model)")
     sources: List[str] = Field(default_factory=list, description="where each value comes from")
-    unloaded_radius_m: float = Field(gt=0.0, description="unloaded outer radius R_u, m")
-    width_m: float = Field(gt=0.0, description="section width b, m (3-layer planes at y = +b/3, 0, -b/3)")
-    tread_height_m: float = Field(0.0, ge=0.0, description="tread height h, m: the sidewall masses sit at R_u - h")
-    tire_mass_kg: float = Field(0.0, ge=0.0, description="tire mass m_tire, kg: m_tire / (3 Nm) per mass "
-                                                        "(> 0 for lumped_3layer; a rigid wheel adds it to the rim)")
-    rim_mass_kg: float = Field(gt=0.0, description="rim mass, kg; inertia of a solid cylinder of radius R_u - h, "
-                                                   "width b")
+    unloaded_radius_m: float = Field(gt=0.0, ge=0.02, le=3.0, description="unloaded outer radius R_u, m; 0.02-3 m (a "
+                                                                          "robot wheel to the largest mining tire)")
+    width_m: float = Field(gt=0.0, ge=0.005, le=3.0, description="section width b, m (3-layer planes at y = +b/3, 0, "
+                                                                 "-b/3); 0.005-3 m")
+    tread_height_m: float = Field(0.0, ge=0.0, le=0.5, description="tread height h, m: the sidewall masses sit at R_u "
+                                                                   "- h; refused above 0.5 m")
+    tire_mass_kg: float = Field(0.0, ge=0.0, le=10000.0, description="tire mass m_tire, kg: m_tire / (3 Nm) per mass "
+                                                                     "(> 0 for lumped_3layer; a rigid wheel adds it to"
+                                                                     " the rim); refused above 10 t")
+    rim_mass_kg: float = Field(gt=0.0, le=50000.0, description="rim mass, kg; inertia of a solid cylinder of radius "
+                                                               "R_u - h, width b; refused above 50 t")
     masses_per_plane: int = Field(72, ge=8, le=2000, description="Nm: masses per plane (lumped_3layer) or nodes "
                                                                 "around each row (rigid)")
     elements: Optional[Elements] = Field(None, description="element stiffness and damping (lumped_3layer only, "
                                                            "required there)")
-    element_scale: Dict[str, float] = Field(
-        default_factory=lambda: {"rim": 1.0, "ring": 1.0},
-        description="per-element multipliers: 'rim' scales k1 k2 (and k7 unless 'lateral' is given), "
-                    "'lateral' k7, 'bending' k3 (default: ring), 'ring' k4 k5 k6 k8")
-    lug_count: int = Field(0, ge=0, description="rigid wheel: lugs, equally spaced around the rim (0: none)")
-    lug_height_m: float = Field(0.0, ge=0.0, description="rigid wheel: lug height above R_u, m (> 0 with lugs)")
-    lug_width_m: float = Field(0.0, ge=0.0, description="rigid wheel: lug width along the circumference at R_u, m")
+    element_scale: ElementScale = Field(
+        ElementScale(), description="per-element multipliers: rim scales k1 k2 (and k7 unless lateral is given), "
+                                    "lateral k7, bending k3 (default: ring), ring k4 k5 k6 k8")
+    lug_count: int = Field(0, ge=0, le=500, description="rigid wheel: lugs, equally spaced around the rim (0: none); "
+                                                        "at most 500")
+    lug_height_m: float = Field(0.0, ge=0.0, le=0.5, description="rigid wheel: lug height above R_u, m (> 0 with "
+                                                                 "lugs); refused above 0.5 m")
+    lug_width_m: float = Field(0.0, ge=0.0, le=1.0, description="rigid wheel: lug width along the circumference at "
+                                                                "R_u, m; refused above 1 m")
     nodes_across: int = Field(3, ge=1, le=64, description="rigid wheel: node rows across the width")
     calibration: Optional[Dict] = Field(None, description="written by terratire calibrate (loads, measured and "
                                                           "model deflections, iterations); a .tir import puts "
@@ -371,7 +439,7 @@ class RunOptions(Strict):
 
     arch: Literal["cpu", "cuda", "auto"] = Field("cpu", description="Taichi backend; auto: CUDA when present, "
                                                                    "else CPU")
-    threads: Optional[int] = Field(None, ge=1, description="CPU threads (default: all cores)")
+    threads: Optional[int] = Field(None, ge=1, le=4096, description="CPU threads (default: all cores)")
     precision: Literal["f32", "f64"] = Field("f64", description="floating-point precision of every field and "
                                                                "kernel")
 
@@ -381,27 +449,25 @@ class PlatePart(Strict):
 
     shape: Literal["circle", "rectangle"] = Field("circle", description="plate outline: circle (size = radius) "
                                                                         "or rectangle (size = width b)")
-    sizes_m: List[float] = Field(min_length=1, description="one plate per entry: radius (circle) or "
-                                                           "width b (rectangle), m; two or more give the Bekker fit")
-    length_m: Optional[float] = Field(None, gt=0.0, description="rectangle length, m (>= every width; "
-                                                                 "default: the width)")
-
-    @field_validator("sizes_m")
-    @classmethod
-    def _positive(cls, v):
-        return all_positive(v, "every plate size must be > 0")
+    sizes_m: List[Bounded(0.0, 5.0)] = Field(min_length=1, description="one plate per entry: radius (circle) or "
+                                                                       "width b (rectangle), m (each > 0, <= 5); two "
+                                                                       "or more give the Bekker fit")
+    length_m: Optional[float] = Field(None, gt=0.0, le=10.0, description="rectangle length, m (>= every width; "
+                                                                 "default: the width); refused above 10 m")
 
 
 class PlateLoad(Strict):
     """Cyclic plate pressure history: ramp up, hold, ramp down, (reload) per cycle."""
 
-    peak_pressures_pa: List[float] = Field(min_length=1, description="peak plate pressure of each load "
-                                                                "cycle, Pa")
+    peak_pressures_pa: List[Bounded(0.0, 1e8)] = Field(min_length=1, description="peak plate pressure of each "
+                                                                                 "load cycle, Pa (each > 0, <= "
+                                                                                 "100 MPa)")
     unload_fraction: float = Field(0.0, ge=0.0, lt=1.0, description="pressure left after "
                                                                     "unloading, as a fraction of the peak (-)")
-    ramp_s: float = Field(1.0, gt=0.0, description="duration of each ramp, up to the peak and down again, s")
-    hold_s: float = Field(0.5, ge=0.0, description="time held at the peak pressure, s")
-    rest_s: float = Field(0.25, ge=0.0, description="time at the unloaded pressure, s")
+    ramp_s: float = Field(1.0, gt=0.0, le=1e5, description="duration of each ramp, up to the peak and down again, s; "
+                                                           "refused above 1e5 s")
+    hold_s: float = Field(0.5, ge=0.0, le=1e5, description="time held at the peak pressure, s; refused above 1e5 s")
+    rest_s: float = Field(0.25, ge=0.0, le=1e5, description="time at the unloaded pressure, s; refused above 1e5 s")
 
 
 class PlateScenario(Strict):
@@ -416,7 +482,8 @@ class PlateScenario(Strict):
     run: RunOptions = Field(RunOptions(), description="backend (CLI --arch, --threads, --precision override it)")
     plate: PlatePart = Field(description="plate shape and sizes")
     load: PlateLoad = Field(description="cyclic plate pressure history")
-    dt_s: float = Field(0.01, gt=0.0, description="time step, one terrain update per step, s")
+    dt_s: float = Field(0.01, gt=0.0, le=100.0, description="time step, one terrain update per step, s; at most one "
+                                                            "step per load history")
     cap_at_contact_pressure: bool = Field(
         True, description="cap sigma_z at the plate pressure (exact for a uniform load; removes the point-load "
                     "overshoot near the surface)")
@@ -430,20 +497,15 @@ class StaticLoadScenario(Strict):
     description: str = Field("", description="free text about the scenario (not used by the run)")
     tire: TireSpec = Field(description="a name in configs/tires/, a YAML path, an Adams .tir file, or an "
                                        "inline mapping")
-    loads_n: List[float] = Field(min_length=1, description="vertical rim loads, N, one static solve "
-                                                          "each")
+    loads_n: List[Bounded(0.0, 1e6)] = Field(min_length=1, description="vertical rim loads, N (each > 0, <= 1 MN), "
+                                                                       "one static solve each")
     ground: GroundContact = Field(GroundContact(), description="the rigid ground's per-node penalty contact")
-    measured_deflection_m: Optional[List[float]] = Field(
-        None, description="measured deflection at each load, m, for the comparison in summary.json")
-    dt_s: Optional[float] = Field(None, gt=0.0, description="relaxation step, s (default half the "
-                                                                     "stable limit; refused above it)")
+    measured_deflection_m: Optional[List[Bounded(0.0, 1.0)]] = Field(
+        None, description="measured deflection at each load, m (each > 0, <= 1), for the comparison in summary.json")
+    dt_s: Optional[float] = Field(None, gt=0.0, le=0.1, description="relaxation step, s (default half the "
+                                                                     "stable limit; refused above it and above 0.1 s)")
     run: RunOptions = Field(RunOptions(), description="backend (CLI --arch, --threads, --precision override it)")
     figures: bool = Field(True, description="write the PNG figures into the run directory")
-
-    @field_validator("loads_n")
-    @classmethod
-    def _loads_positive(cls, v):
-        return all_positive(v, "every load must be > 0")
 
     @model_validator(mode="after")
     def _measured_matches(self):
@@ -468,25 +530,33 @@ class Drivers(Strict):
     vertical: Literal["load", "speed", "height"] = Field(
         "load", description="load: hold vertical_load_n; speed: hold vertical_speed_m_s; height: servo the axle "
                             "to height_m")
-    vertical_load_n: float = Field(4000.0, ge=0.0, description="total wheel load, weight included, N")
-    vertical_speed_m_s: float = Field(0.0, description="held axle vertical speed, m/s (up +)")
-    height_m: Optional[float] = Field(None, description="axle height target, m (vertical: height)")
-    height_approach_m_s: float = Field(0.05, gt=0.0, description="largest axle speed of the height servo, m/s")
-    forward_speed_m_s: float = Field(0.0, ge=0.0, description="carriage speed along world x, m/s")
+    vertical_load_n: float = Field(4000.0, ge=0.0, le=1e6, description="total wheel load, weight included, N; refused "
+                                                                       "above 1 MN (the largest tires carry ~0.6 MN)")
+    vertical_speed_m_s: float = Field(0.0, ge=-20.0, le=20.0, description="held axle vertical speed, m/s (up +); "
+                                                                          "refused beyond +-20 m/s")
+    height_m: Optional[float] = Field(None, ge=-10.0, le=10.0, description="axle height target, m (vertical: height); "
+                                                                           "refused beyond +-10 m")
+    height_approach_m_s: float = Field(0.05, gt=0.0, le=20.0, description="largest axle speed of the height servo, "
+                                                                          "m/s; refused above 20 m/s")
+    forward_speed_m_s: float = Field(0.0, ge=0.0, le=50.0, description="carriage speed along world x, m/s; plausible "
+                                                                       "0-20 off road, refused above 50 m/s")
     spin: Literal["slip_ratio", "omega", "torque", "free"] = Field(
         "slip_ratio", description="slip_ratio: hold slip_ratio; omega: hold wheel_omega_rad_s; torque: apply "
                                   "driving_torque_nm, spin free; free: spin free, no torque")
     slip_ratio: float = Field(0.0, ge=-1.0, lt=1.0, description="SAE slip ratio (-) held through omega = "
                                                                "V_x / (R_e (1 - s)) for s >= 0, V_x (1 + s) / R_e "
                                                                "for s < 0")
-    wheel_omega_rad_s: float = Field(0.0, description="spin speed held (spin: omega), rad/s")
-    driving_torque_nm: float = Field(0.0, description="driving torque about the spin axis (spin: torque), N m")
+    wheel_omega_rad_s: float = Field(0.0, ge=-500.0, le=500.0, description="spin speed held (spin: omega), rad/s; "
+                                                                           "refused beyond +-500 rad/s")
+    driving_torque_nm: float = Field(0.0, ge=-1e6, le=1e6, description="driving torque about the spin axis (spin: "
+                                                                       "torque), N m; refused beyond +-1 MN m")
     slip_angle_deg: float = Field(0.0, gt=-89.0, lt=89.0, description="slip angle alpha, deg: the heading is "
                                                                       "turned by -alpha so alpha = "
                                                                       "atan(V_y / V_x) in the wheel frame")
     camber_deg: float = Field(0.0, ge=-45.0, le=45.0, description="camber, deg: tilts the spin axis about the "
                                                                   "heading")
-    rolling_radius_m: Optional[float] = Field(None, gt=0.0, description="R_e of the slip ratio, m (default R_u)")
+    rolling_radius_m: Optional[float] = Field(None, gt=0.0, le=3.0, description="R_e of the slip ratio, m (default "
+                                                                                "R_u); refused above 3 m")
 
     @model_validator(mode="after")
     def _height_given(self):
@@ -499,8 +569,8 @@ class Phase(Strict):
     """A stretch of a wheel run with fixed drivers."""
 
     name: str = Field("phase", description="label of the phase")
-    duration_s: float = Field(gt=0.0, description="length of the phase, s (whole terrain intervals, at least "
-                                                  "one)")
+    duration_s: float = Field(gt=0.0, le=86400.0, description="length of the phase, s (whole terrain intervals, at "
+                                                              "least one); refused above one day")
     drivers: Drivers = Field(description="what the phase imposes on the wheel")
 
 
@@ -511,12 +581,16 @@ class ContactOptions(Strict):
         "bekker", description="penalty: sigma = k_n delta + c_n d(delta)/dt into the current surface; bekker: "
                               "p = (k_c / b + k_phi) z^n below the current surface with Wong's unloading "
                               "line; grahn: bekker with k (dz/dt / v_ref)^a on virgin loading above v_ref")
-    penalty_stiffness_pa_m: float = Field(2e6, gt=0.0, description="k_n of the penalty law, Pa/m")
-    penalty_damping_pa_s_m: float = Field(0.0, ge=0.0, description="c_n of the penalty law, Pa s/m")
-    bekker_width_m: Optional[float] = Field(None, gt=0.0, description="b of k_c / b, m (default: the tire width)")
-    grahn_velocity_exponent: float = Field(0.1, ge=0.0, description="Grahn's exponent a in k (dz/dt / v_ref)^a (-)")
-    grahn_reference_speed_m_s: float = Field(1e-3, gt=0.0, description="v_ref, m/s: below it Grahn's law "
-                                                                          "is Bekker's")
+    penalty_stiffness_pa_m: float = Field(2e6, gt=0.0, le=1e12, description="k_n of the penalty law, Pa/m; refused "
+                                                                            "above 1e12")
+    penalty_damping_pa_s_m: float = Field(0.0, ge=0.0, le=1e10, description="c_n of the penalty law, Pa s/m; refused "
+                                                                            "above 1e10")
+    bekker_width_m: Optional[float] = Field(None, gt=0.0, le=3.0, description="b of k_c / b, m (default: the tire "
+                                                                              "width); refused above 3 m")
+    grahn_velocity_exponent: float = Field(0.1, ge=0.0, le=2.0, description="Grahn's exponent a in k (dz/dt / v_ref)^a"
+                                                                            " (-); refused above 2")
+    grahn_reference_speed_m_s: float = Field(1e-3, gt=0.0, le=10.0, description="v_ref, m/s: below it Grahn's law "
+                                                                          "is Bekker's; refused above 10 m/s")
     unloading: Literal["wong", "plastic"] = Field(
         "wong", description="wong: p = p_u - k_u (z_u - z); plastic: no rebound (Bekker's closed forms)")
     shear: bool = Field(True, description="Janosi-Hanamoto shear stress at every contact node")
@@ -529,8 +603,9 @@ class Coupling(Strict):
     terrain: bool = Field(True, description="compute subsoil stress, compaction, energy and power")
     terrain_feedback: bool = Field(True, description="the contact sees the compacted surface (use with "
                                                          "penalty; the Bekker law already holds the sinkage)")
-    terrain_dt_s: float = Field(0.002, gt=0.0, description="terrain update interval, s (contact "
-                                                                       "reactions averaged over it)")
+    terrain_dt_s: float = Field(0.002, gt=0.0, le=1.0, description="terrain update interval, s (contact "
+                                                                   "reactions averaged over it); refused above 1 s "
+                                                                   "and above the shortest phase")
     cap_at_contact_pressure: bool = Field(True, description="cap sigma_z at the interval's largest contact "
                                                             "pressure")
 
@@ -549,21 +624,25 @@ class WheelScenario(Strict):
     contact: ContactOptions = Field(ContactOptions(), description="tire-soil contact laws per node")
     coupling: Coupling = Field(Coupling(), description="how and how often the terrain is updated")
     run: RunOptions = Field(RunOptions(), description="backend (CLI --arch, --threads, --precision override it)")
-    tire_dt_s: Optional[float] = Field(None, gt=0.0, description="tire sub-step, s (default 0.8 of the "
-                                                                         "stability limit, rigid wheel at most 2e-4; "
-                                                                         "refused above the limit)")
-    start_x_m: float = Field(0.0, description="axle x at the start of each pass, m")
-    start_clearance_m: float = Field(0.002, ge=0.0, description="gap between the wheel and the "
-                                                                     "surface at each placement, m")
+    tire_dt_s: Optional[float] = Field(None, gt=0.0, le=0.01, description="tire sub-step, s (default 0.8 of the "
+                                                                          "stability limit, rigid wheel at most 2e-4; "
+                                                                          "refused above the limit); refused above "
+                                                                          "0.01 s or with more than 100000 sub-steps "
+                                                                          "per terrain interval")
+    start_x_m: float = Field(0.0, ge=-1000.0, le=1000.0, description="axle x at the start of each pass, m; the path it"
+                                                                     " starts must stay on the grid")
+    start_clearance_m: float = Field(0.002, ge=0.0, le=1.0, description="gap between the wheel and the "
+                                                                     "surface at each placement, m; refused above 1 m")
     phases: List[Phase] = Field(min_length=1, description="stretches of the run, in order; a top-level "
                                                           "drivers block gives every phase its defaults")
     passes: int = Field(1, ge=1, le=50, description="runs of all phases over the same soil, the wheel placed "
                                                     "back at start_x_m each time")
-    steady_window_s: Optional[float] = Field(None, gt=0.0,
-                                             description="steady means over the last this many s of each pass, s "
-                                                         "(default: the second half of the last phase)")
-    snapshot_times_s: List[float] = Field(default_factory=list, description="contact-pressure snapshots: times within "
-                                                                               "a pass, s")
+    steady_window_s: Optional[float] = Field(None, gt=0.0, le=86400.0, description="steady means over the last this "
+                                                                                   "many s of each pass, s (default: "
+                                                                                   "the second half of the last "
+                                                                                   "phase); refused above one day")
+    snapshot_times_s: List[Bounded(0.0, 86400.0, lo_open=False)] = Field(
+        default_factory=list, description="contact-pressure snapshots: times within a pass, s (each >= 0)")
     terrain_state: Optional[str] = Field(None, description="fields.npz of an earlier run of the "
                                                                    "same grid to start from (soil and Bekker memory)")
     figures: bool = Field(True, description="write the PNG figures into the run directory")

@@ -181,6 +181,36 @@ def unsupported_keys(doc: Dict) -> List[str]:
     return out
 
 
+# plausible tire sizes and vertical rates in SI: a length outside them usually means the
+# values are in another unit than [UNITS] LENGTH says (a 310 m tire is 310 mm in metres)
+RADIUS_RANGE_M = (0.02, 3.0)
+WIDTH_RANGE_M = (0.005, 3.0)
+STIFFNESS_RANGE_N_M = (1e3, 1e9)
+
+
+def _line(doc: Dict, section: str, key: str):
+    return doc["sections"][section]["keys"][key][1]
+
+
+def _length(doc: Dict, key: str, u: Dict[str, float], bounds: Tuple[float, float]) -> float:
+    """[DIMENSION] ``key`` in metres; refused when not plausible for a tire in the file's LENGTH unit,
+    naming the unit that would make it plausible."""
+    raw = _get(doc, "DIMENSION", key)
+    line = _line(doc, "DIMENSION", key)
+    unit = str(_get(doc, "UNITS", "LENGTH", required=False) or "mm")
+    if not isinstance(raw, float) or not math.isfinite(raw) or raw <= 0.0:
+        raise ConfigError(f"{doc['path']}: line {line}: [DIMENSION] {key}: {raw!r} (expected a positive number "
+                          f"in LENGTH = '{unit}')")
+    value = raw * u["LENGTH"]
+    lo, hi = bounds
+    if not lo <= value <= hi:
+        fits = [name for name in ("mm", "cm", "m", "inch") if lo <= raw * LENGTH[name] <= hi]
+        hint = f"; the value fits LENGTH = '{fits[0]}'" if fits else ""
+        raise ConfigError(f"{doc['path']}: line {line}: [DIMENSION] {key} = {raw:g} with LENGTH = '{unit}' is "
+                          f"{value:.4g} m, not a tire's (expected {lo:g}-{hi:g} m{hint})")
+    return value
+
+
 def tire_from_tir(path, template: str = "michelin_ltx_at2", masses_per_plane: int = 72) -> Tuple[Dict, List[str]]:
     """A terratire tire mapping from a SOFT-SOIL .tir, and the list of keys not used."""
     doc = parse_tir(path)
@@ -192,13 +222,28 @@ def tire_from_tir(path, template: str = "michelin_ltx_at2", masses_per_plane: in
         raise ConfigError(f"{doc['path']}: line {line}: [MODEL] PROPERTY_FILE_FORMAT: {fmt!r} is not supported "
                           f"(expected {' or '.join(repr(f) for f in SUPPORTED_FORMATS)})")
     u = units(doc)
-    radius = _get(doc, "DIMENSION", "UNLOADED_RADIUS") * u["LENGTH"]
-    width = _get(doc, "DIMENSION", "WIDTH") * u["LENGTH"]
+    radius = _length(doc, "UNLOADED_RADIUS", u, RADIUS_RANGE_M)
+    width = _length(doc, "WIDTH", u, WIDTH_RANGE_M)
     aspect = _get(doc, "DIMENSION", "ASPECT_RATIO", required=False)
+    if aspect is not None and not (isinstance(aspect, float) and 0.05 <= aspect <= 2.0):
+        raise ConfigError(f"{doc['path']}: line {_line(doc, 'DIMENSION', 'ASPECT_RATIO')}: [DIMENSION] ASPECT_RATIO: "
+                          f"{aspect!r} (expected a number in 0.05-2, the sidewall height over the width)")
     stiffness = _get(doc, "PARAMETER", "VERTICAL_STIFFNESS", required=False)
-    k_target = stiffness * u["FORCE"] / u["LENGTH"] if stiffness is not None else None
+    k_target = None
+    if stiffness is not None:
+        k_target = stiffness * u["FORCE"] / u["LENGTH"] if isinstance(stiffness, float) else float("nan")
+        lo, hi = STIFFNESS_RANGE_N_M
+        if not (math.isfinite(k_target) and lo <= k_target <= hi):
+            raise ConfigError(f"{doc['path']}: line {_line(doc, 'PARAMETER', 'VERTICAL_STIFFNESS')}: [PARAMETER] "
+                              f"VERTICAL_STIFFNESS: {stiffness!r} gives {k_target:.4g} N/m (expected {lo:g}-{hi:g} "
+                              f"N/m in SI, from a positive number in the file's FORCE / LENGTH units)")
     curve = doc["sections"].get("DEFLECTION_LOAD_CURVE", {}).get("rows", [])
     points = [(r[1] * u["FORCE"], r[0] * u["LENGTH"]) for r in curve if len(r) >= 2 and r[0] > 0]
+    for f, d in points:
+        if not (0.0 < f <= 1e6 and 0.0 < d < radius):
+            line = doc["sections"]["DEFLECTION_LOAD_CURVE"]["line"]
+            raise ConfigError(f"{doc['path']}: [DEFLECTION_LOAD_CURVE] (line {line}): point {d:.4g} m, {f:.4g} N "
+                              f"(expected loads in 0-1e6 N and deflections between 0 and the radius {radius:.4g} m)")
     if k_target is None and not points:
         raise ConfigError(f"{doc['path']}: [PARAMETER] VERTICAL_STIFFNESS: missing, and no [DEFLECTION_LOAD_CURVE] "
                           "(expected one of them)")
@@ -207,7 +252,7 @@ def tire_from_tir(path, template: str = "michelin_ltx_at2", masses_per_plane: in
     base = read_yaml(CONFIG_ROOT / "tires" / f"{template}.yaml")
     # the template's vertical rate (thesis Fig. 3-19: 215174 N/m) scales the rim elements
     template_rate = 215174.0 if template == "michelin_ltx_at2" else None
-    scale = dict(base.get("element_scale", {}))
+    scale = {k: v for k, v in dict(base.get("element_scale", {})).items() if v is not None}
     if template_rate:
         scale["rim"] = scale.get("rim", 1.0) * k_target / template_rate
     tire = {

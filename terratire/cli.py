@@ -8,6 +8,7 @@ import argparse
 import contextlib
 import io
 import json
+import math
 import os
 import sys
 from pathlib import Path
@@ -172,6 +173,11 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+# plausible ranges of a tire's measured load-deflection points (SI)
+CALIBRATION_LOAD_N = (0.0, 1e6)
+CALIBRATION_DEFLECTION_M = (0.0, 1.0)
+
+
 def parse_points(items):
     pts = []
     for item in items:
@@ -179,10 +185,22 @@ def parse_points(items):
             load, defl = (float(v) for v in item.split(":"))
         except ValueError:
             raise BadInput(f"--points {item!r}: expected LOAD_N:DEFLECTION_M, e.g. 5128:0.0247") from None
+        if not (math.isfinite(load) and math.isfinite(defl)):
+            raise BadInput(f"--points {item!r}: load and deflection must be finite numbers (got NaN or inf)")
         if load <= 0 or defl <= 0:
             raise BadInput(f"--points {item!r}: load and deflection must be > 0")
+        if load > CALIBRATION_LOAD_N[1] or defl > CALIBRATION_DEFLECTION_M[1]:
+            raise BadInput(f"--points {item!r}: expected a load <= {CALIBRATION_LOAD_N[1]:g} N and a deflection "
+                           f"<= {CALIBRATION_DEFLECTION_M[1]:g} m (SI units: N and m)")
         pts.append((load, defl))
     return pts
+
+
+def finite_positive(flag: str, values) -> None:
+    """Refuse NaN, inf and values <= 0 among a float flag's values (argparse's float accepts them)."""
+    for v in values or []:
+        if not math.isfinite(v) or v <= 0:
+            raise BadInput(f"{flag} {v:g}: expected a finite number > 0")
 
 
 def cmd_calibrate(args) -> int:
@@ -207,6 +225,12 @@ def cmd_calibrate(args) -> int:
     else:
         if not args.loads:
             raise BadInput("--line needs --loads LOAD_N [LOAD_N ...]")
+        slope, offset = args.line
+        if not (math.isfinite(slope) and math.isfinite(offset)) or slope <= 0:
+            raise BadInput(f"--line {slope:g} {offset:g}: expected a finite slope > 0 (N/m) and a finite offset (N)")
+        finite_positive("--loads", args.loads)
+        if max(args.loads) > CALIBRATION_LOAD_N[1]:
+            raise BadInput(f"--loads {max(args.loads):g}: expected loads <= {CALIBRATION_LOAD_N[1]:g} N")
         loads = list(args.loads)
         defl = points_from_line(args.line[0], args.line[1], loads)
         if any(d <= 0 for d in defl):
@@ -348,6 +372,9 @@ def cmd_calibrate_soil(args) -> int:
 
     if args.iterations < 1:
         raise BadInput(f"--iterations {args.iterations}: expected an integer >= 1")
+    finite_positive("--sizes", args.sizes)
+    finite_positive("--pressures", args.pressures)
+    finite_positive("--max-density", [args.max_density])
     load_soil(args.soil)                # a bad soil file is refused before Taichi starts
     backend.init("cpu", args.threads, "f64")
     res = scal.calibrate_soil(args.soil, fit=args.fit, sizes_m=args.sizes,

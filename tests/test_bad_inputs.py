@@ -10,9 +10,13 @@ from pathlib import Path
 import pytest
 
 from terratire.cli import main as cli
+from terratire.engine.yaml_io import CONFIG_ROOT as CONFIGS
 
 SC = "rolling_ltx"          # a shipped wheel scenario, found by name from any folder
 PLATE = "plate_load"
+STATIC = "static_load_ltx"
+FAST = "rolling_ltx_fast"
+LTX = str(CONFIGS / "tires" / "michelin_ltx_at2.yaml")
 
 
 def _files(tmp):
@@ -52,6 +56,13 @@ def _files(tmp):
     f["ro"] = tmp / "ro"
     f["ro"].mkdir()
     f["ro"].chmod(0o555)
+    tir = (CONFIGS / "tires" / "adams_soft_soil_example.tir").read_text()
+    f["tir_k0"] = tmp / "k0.tir"
+    f["tir_k0"].write_text(tir.replace("VERTICAL_STIFFNESS = 310.0", "VERTICAL_STIFFNESS = 0"))
+    f["tir_metres"] = tmp / "metres.tir"              # the values are in mm, the file says m: a 310 m tire
+    f["tir_metres"].write_text(tir.replace("'mm'", "'m'").replace("'millimeter'", "'meter'"))
+    f["tir_width0"] = tmp / "width0.tir"
+    f["tir_width0"].write_text(tir.replace("WIDTH = 235.0", "WIDTH = -235.0"))
     return f
 
 
@@ -117,6 +128,50 @@ ROWS = [
     ("overwrite_above_cwd", ["run", PLATE, "--out", "{tmp}", "--overwrite"], ["one above it", "not cleared"]),
     ("out_bad_config_first", ["run", PLATE, "--out", "{afile}", "--set", "terrain.length_m=.nan"],
      ["terrain.length_m", "finite"]),
+    # 6. physically meaningless values: every physical quantity has a plausible range
+    ("rim_scale_0", ["run", SC, "--set", "tire.element_scale.rim=0"], ["tire.element_scale.rim", "greater than 0"]),
+    ("rim_scale_negative", ["run", SC, "--set", "tire.element_scale.rim=-0.01"], ["tire.element_scale.rim"]),
+    ("element_scale_typo", ["run", SC, "--set", "tire.element_scale.rimm=1"],
+     ["tire.element_scale.rimm", "unknown key"]),
+    ("element_scale_not_a_mapping", ["run", SC, "--set", "tire.element_scale=2"], ["tire.element_scale"]),
+    ("negative_damping_fraction", ["run", SC, "--set", "tire.elements.c_fraction=[-1,0,0,0,0,0,0]"],
+     ["tire.elements.c_fraction.0", "greater than or equal to 0"]),
+    ("speed_no_tire_survives", ["run", SC, "--set", "phases.1.drivers.forward_speed_m_s=1e6"],
+     ["phases.1.drivers.forward_speed_m_s", "less than or equal to 50"]),
+    ("load_no_tire_survives", ["run", SC, "--set", "drivers.vertical_load_n=1e12"],
+     ["vertical_load_n", "less than or equal to 1000000"]),
+    ("omega_absurd", ["run", SC, "--set", "drivers.spin=omega", "--set", "drivers.wheel_omega_rad_s=1e9"],
+     ["wheel_omega_rad_s", "500"]),
+    ("torque_absurd", ["run", SC, "--set", "drivers.driving_torque_nm=-1e9"], ["driving_torque_nm"]),
+    ("huge_spacing", ["run", SC, "--set", "terrain.spacing_m=1e9"], ["terrain.spacing_m", "less than or equal"]),
+    ("huge_depth", ["run", SC, "--set", "terrain.depth_m=1e9"], ["terrain.depth_m", "less than or equal"]),
+    ("huge_density", ["run", SC, "--set", "soil.layers.0.density_kg_m3=1e9"],
+     ["soil.layers.0.density_kg_m3", "3000"]),
+    ("huge_sigma_k", ["run", PLATE, "--set", "soil.layers.0.compression.sigma_k_pa=1e300"],
+     ["sigma_k_pa", "less than or equal"]),
+    ("huge_bekker_n", ["run", SC, "--set", "soil.bekker.n=1e3"], ["soil.bekker.n", "less than or equal to 3"]),
+    ("tire_radius_310_m", ["run", SC, "--set", "tire.unloaded_radius_m=310"], ["tire.unloaded_radius_m", "3"]),
+    ("tire_mass_absurd", ["run", SC, "--set", "tire.tire_mass_kg=1e9"], ["tire.tire_mass_kg"]),
+    ("origin_far_away", ["run", SC, "--set", "terrain.origin_m=[1e9,0]"], ["terrain.origin_m.0"]),
+    ("snapshot_negative", ["run", SC, "--set", "snapshot_times_s=[-1]"], ["snapshot_times_s.0"]),
+    ("tir_stiffness_0", ["run", SC, "--set", "tire={tir_k0}"], ["k0.tir", "line 41", "VERTICAL_STIFFNESS", "N/m"]),
+    ("tir_lengths_in_wrong_unit", ["run", SC, "--set", "tire={tir_metres}"],
+     ["metres.tir", "UNLOADED_RADIUS = 309.9", "LENGTH = 'm'", "309.9 m", "fits LENGTH = 'mm'"]),
+    ("tir_negative_width", ["run", SC, "--set", "tire={tir_width0}"], ["width0.tir", "WIDTH", "positive"]),
+    ("calibrate_tir_stiffness_0", ["calibrate", "{tir_k0}", "--points", "2000:0.01", "--out", "{tmp}/out.yaml"],
+     ["k0.tir", "VERTICAL_STIFFNESS"]),
+    ("calibrate_points_inf", ["calibrate", LTX, "--points", "4000:inf", "--out", "{tmp}/out.yaml"],
+     ["--points '4000:inf'", "finite"]),
+    ("calibrate_points_nan", ["calibrate", LTX, "--points", "nan:0.01", "--out", "{tmp}/out.yaml"],
+     ["--points 'nan:0.01'", "finite"]),
+    ("calibrate_points_absurd", ["calibrate", LTX, "--points", "4000:30", "--out", "{tmp}/out.yaml"],
+     ["--points '4000:30'", "deflection <= 1 m"]),
+    ("calibrate_line_slope_0", ["calibrate", LTX, "--line", "0", "0", "--loads", "4000", "--out", "{tmp}/o.yaml"],
+     ["--line 0 0", "slope > 0"]),
+    ("calibrate_line_nan_load", ["calibrate", LTX, "--line", "2e5", "0", "--loads", "nan", "--out", "{tmp}/o.yaml"],
+     ["--loads nan", "finite"]),
+    ("calibrate_soil_nan_size", ["calibrate", "soil", "silt_loam", "--sizes", "nan", "0.2", "--out", "{tmp}/o.yaml"],
+     ["--sizes nan", "finite"]),
 ]
 
 

@@ -36,7 +36,7 @@ def test_page_shows_ranges_choices_and_defaults():
     text = config_docs.render()
     assert "| `cells_per_column` | int | required | >= 1, <= 400 |" in text
     assert "one of `penalty`, `bekker`, `grahn`" in text
-    assert "| `penalty_stiffness_pa_m` | float | `2e6` | > 0 |" in text
+    assert "| `penalty_stiffness_pa_m` | float | `2e6` | > 0, <= 1e12 |" in text
     assert "exactly 7 items" in text
 
 
@@ -51,7 +51,7 @@ def test_check_passes_on_the_committed_file(repo):
 def test_check_fails_on_a_modified_copy(repo, tmp_path, capsys):
     copy = tmp_path / "configuration.md"
     text = (repo / "docs" / "configuration.md").read_text(encoding="utf-8")
-    copy.write_text(text.replace("| `spacing_m` | float | required | > 0 |", "| `spacing_m` | float | `0.02` | > 0 |"),
+    copy.write_text(text.replace("| `spacing_m` | float | required |", "| `spacing_m` | float | `0.02` |"),
                     encoding="utf-8")
     assert copy.read_text(encoding="utf-8") != text
     assert config_docs.main(["--check", str(copy)]) == 1
