@@ -13,8 +13,8 @@ the FFT path of engine.stress_fft: ``stress.method``, chosen by
 reach; :meth:`Terrain.update_from_contact` does a wheel run's whole update, the contact's
 load list included, in one launch (kernels.terrain_update).  Nothing is copied to the host.
 
-Also here: :func:`subsoil_stress` and :func:`subsoil_stress_map`, the NumPy-in/NumPy-out
-public stress functions (points, and a force map by FFT).
+Re-exported here: :func:`subsoil_stress` and :func:`subsoil_stress_map`, the NumPy-in/NumPy-out
+public stress functions (points, and a force map by FFT), from engine.stress_api.
 """
 from __future__ import annotations
 
@@ -27,48 +27,10 @@ import taichi as ti
 from . import backend, reference
 from .config import Soil, StressOptions, TerrainGrid, layer_of_depths, precompression_stress
 from .stress_fft import FFTStress, fft_sizes
+from .stress_api import subsoil_stress, subsoil_stress_map  # noqa: F401 - the public API, re-exported
 from ..kernels import compaction as kc
 from ..kernels import subsoil_stress as ks
 from ..kernels import terrain_update as ku
-
-
-def subsoil_stress(load_xy, load_force, cell_xyz, nu: float) -> np.ndarray:
-    """Vertical stress sigma_z (Pa, compression positive) at cells from surface forces.
-
-    Args:
-        load_xy: (K, 2) m, load points on the surface z = 0.
-        load_force: (K, 3) N, world-frame force the tire exerts on the soil (a wheel
-            pressing down has negative z).
-        cell_xyz: (M, 3) m, cell centres below the surface (z < 0).
-        nu: Froehlich concentration factor (3 = elastic Boussinesq).
-
-    Starts a CPU f64 backend if none is running; computes in the backend's precision.
-    """
-    info = backend.ensure()
-    real = info.real_np
-    load_xy = np.ascontiguousarray(np.asarray(load_xy, dtype=real).reshape(-1, 2))
-    load_force = np.ascontiguousarray(np.asarray(load_force, dtype=real).reshape(-1, 3))
-    cells = np.asarray(cell_xyz, dtype=real).reshape(-1, 3)
-    if load_xy.shape[0] != load_force.shape[0]:
-        raise ValueError(f"load_xy has {load_xy.shape[0]} rows but load_force has {load_force.shape[0]}")
-    if np.any(cells[:, 2] >= 0.0):
-        raise ValueError("every cell must lie below the surface (cell z < 0)")
-    if nu < 1.0:
-        raise ValueError(f"nu must be >= 1, got {nu}")
-    k_loads, m_cells = max(1, load_xy.shape[0]), cells.shape[0]
-    xy_f, force_f = ks.load_fields(k_loads)
-    count = ti.field(ti.i32, ())
-    pts = ti.Vector.field(3, float, max(1, m_cells))
-    out = ti.field(float, max(1, m_cells))
-    if load_xy.shape[0]:
-        xy_f.from_numpy(load_xy)
-        force_f.from_numpy(load_force)
-    count[None] = load_xy.shape[0]
-    p = np.column_stack([cells[:, 0], cells[:, 1], -cells[:, 2]]).astype(real)
-    if m_cells:
-        pts.from_numpy(np.ascontiguousarray(p))
-    ks.kernel_stress_points(float(nu), ks.nu_quarters(nu), xy_f, force_f, load_xy.shape[0], pts, out)
-    return out.to_numpy()[:m_cells].astype(np.float64)
 
 
 # Cost model of the two stress paths on one CPU thread, from perf.bench_stress_fft on the
@@ -94,36 +56,6 @@ def choose_stress_method(shape, expected_loads: int, reach: float, spacing: floa
     p0, p1 = fft_sizes(nx, ny)
     fft = (3 + (nz + 1) // 2) * 0.5 * p0 * p1 * math.log2(p0 * p1) * FFT_S_PER_BUTTERFLY
     return "fft" if fft < direct else "direct"
-
-
-def subsoil_stress_map(force_map, spacing: float, depths, nu, kernel: str = "cell") -> np.ndarray:
-    """Vertical stress (Pa, compression positive) under a surface force map, by FFT.
-
-    Args:
-        force_map: (nx, ny, 3) N per square column of side ``spacing`` (m): the force on the
-            soil (x, y, z; a wheel pressing down has negative z), at the column centre.
-        depths: cell-centre depths (m, > 0) of the layers wanted.
-        nu: Froehlich concentration factor, one value or one per depth.
-        kernel: ``cell`` spreads each column's force uniformly over its square (the right
-            model for a pressure map); ``point`` puts it at the centre (direct summation).
-
-    Returns sigma_z of shape (nx, ny, len(depths)) under the column centres.  Cost is
-    O(P log P) per layer whatever the number of loaded columns (engine.stress_fft).
-    Starts a CPU f64 backend if none is running.
-    """
-    info = backend.ensure()
-    force_map = np.asarray(force_map, dtype=np.float64)
-    if force_map.ndim != 3 or force_map.shape[2] != 3:
-        raise ValueError(f"force_map must have shape (nx, ny, 3), got {force_map.shape}")
-    depths = np.atleast_1d(np.asarray(depths, dtype=np.float64))
-    if np.any(depths <= 0.0):
-        raise ValueError("every depth must be > 0")
-    nus = np.broadcast_to(np.asarray(nu, dtype=np.float64), depths.shape)
-    if np.any(nus < 1.0):
-        raise ValueError(f"nu must be >= 1, got {nu}")
-    fs = FFTStress(force_map.shape[0], force_map.shape[1], float(spacing), list(depths), list(nus), kernel,
-                   info.real_np)
-    return fs.compute_map(force_map)
 
 
 def first_yield_stress(rho0: float, rho_ks: float, c: float, cs: float, sigma_k: float,
