@@ -707,6 +707,18 @@ def _from_adams(key: str, ref: str, source: Path, folder: str) -> Dict[str, Any]
     return mapping
 
 
+def _resolve_terrain_state(data: Dict[str, Any], source: Path) -> None:
+    """A relative ``terrain_state`` path is found as ``soil`` and ``tire`` are: from the current
+    folder, else from the scenario's folder; the resolved path is what config.yaml records."""
+    ref = data.get("terrain_state")
+    if not isinstance(ref, str) or not ref or Path(ref).is_absolute():
+        return
+    for c in (Path(ref), source.parent / ref):
+        if c.is_file():
+            data["terrain_state"] = str(c.resolve())
+            return
+
+
 def apply_overrides(data: Dict[str, Any], overrides: List[str], source: Path) -> None:
     """Apply ``dotted.key=value`` strings in place; list items are addressed by index."""
     for item in overrides or []:
@@ -716,8 +728,13 @@ def apply_overrides(data: Dict[str, Any], overrides: List[str], source: Path) ->
         parts = key.strip().split(".")
         node: Any = data
         for n, part in enumerate(parts[:-1]):
-            nxt = node[int(part)] if isinstance(node, list) and part.isdigit() else (
-                node.get(part) if isinstance(node, dict) else None)
+            if isinstance(node, list):
+                if not part.isdigit() or int(part) >= len(node):
+                    raise ConfigError(f"{source}: --set {key}: '{'.'.join(parts[:n + 1])}': list index out of range "
+                                      f"(expected an index below {len(node)})")
+                nxt = node[int(part)]
+            else:
+                nxt = node.get(part) if isinstance(node, dict) else None
             if nxt is None and isinstance(node, dict):
                 nxt = node[part] = {}
             if not isinstance(nxt, (dict, list)):
@@ -726,7 +743,8 @@ def apply_overrides(data: Dict[str, Any], overrides: List[str], source: Path) ->
         last = parts[-1]
         if isinstance(node, list):
             if not last.isdigit() or int(last) >= len(node):
-                raise ConfigError(f"{source}: --set {key}: list index out of range")
+                raise ConfigError(f"{source}: --set {key}: list index out of range (expected an index below "
+                                  f"{len(node)})")
             node[int(last)] = parse_scalar(text)
         else:
             node[last] = parse_scalar(text)
@@ -789,6 +807,7 @@ def load_scenario(path: Union[str, Path], overrides: Optional[List[str]] = None)
     for key, folder in NAMED_REFERENCES.items():
         _resolve_named(data, key, folder, source)
     apply_overrides(data, [o for o in overrides if o not in named], source)
+    _resolve_terrain_state(data, source)
     kind = data.get("kind")
     if kind not in SCENARIO_KINDS:
         raise ConfigError(f"{source}: kind: expected one of {', '.join(SCENARIO_KINDS)} (got {kind!r})")

@@ -8,6 +8,7 @@ or failed run never leaves a half-written file and never clobbers a good one):
 * ``summary.json``   the headline numbers of the run
 * ``timeseries.csv`` header row, SI units (documented in the README)
 * ``fields.npz``     final per-cell fields and grid geometry
+* ``status.json``    running / complete / failed (with the message) / interrupted, with times
 * ``*.png``          figures
 """
 from __future__ import annotations
@@ -46,7 +47,7 @@ def _atomic_bytes(path: Path, data: bytes) -> None:
         raise
 
 
-RUN_FILES = ("config.yaml", "meta.json", "summary.json")      # any of them marks a terratire run directory
+RUN_FILES = ("config.yaml", "meta.json", "summary.json", "status.json")   # any of them marks a terratire run directory
 
 
 def check_out_dir(path: os.PathLike, overwrite: Optional[bool] = None) -> Path:
@@ -169,6 +170,68 @@ class RunDirectory:
         path = self._file(name)
         _atomic_bytes(path, buf.getvalue())
         return path
+
+
+STATUS_FILE = "status.json"
+STATES = ("running", "complete", "failed", "interrupted")
+
+
+def _now() -> str:
+    import datetime as _dt
+
+    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+
+
+class RunStatus:
+    """The ``status.json`` record of a run directory, rewritten atomically at each change.
+
+    ``state`` is ``running`` from the moment the folder is made, then ``complete``,
+    ``failed`` (with ``message``, the one line the CLI printed) or ``interrupted`` (SIGINT or
+    SIGTERM); ``started``/``ended`` are UTC ISO times, ``sim_time_s`` how far the simulation
+    got, ``partial`` whether the time series and fields are those of an unfinished run.
+    """
+
+    def __init__(self, run_dir: "RunDirectory", kind: str, scenario: str):
+        import time
+
+        self.run_dir = run_dir
+        self._t0 = time.perf_counter()
+        self.record: Dict[str, Any] = {"state": "running", "kind": kind, "scenario": scenario, "pid": os.getpid(),
+                                       "started": _now(), "ended": None}
+        self._write()
+
+    def _write(self) -> None:
+        _atomic_bytes(self.run_dir.path / STATUS_FILE, (json.dumps(_jsonable(self.record), indent=2) + "\n").encode())
+
+    def finish(self, state: str, message: Optional[str] = None, **fields) -> None:
+        import time
+
+        assert state in STATES[1:], state
+        self.record.update(state=state, ended=_now(), wall_time_s=time.perf_counter() - self._t0, **fields)
+        if message is not None:
+            self.record["message"] = message
+        self._write()
+        if STATUS_FILE not in self.run_dir.written:
+            self.run_dir.written.append(STATUS_FILE)
+
+
+def read_status(run_dir: os.PathLike) -> Optional[Dict[str, Any]]:
+    """A run directory's ``status.json`` (None for a run made before there was one); a damaged
+    record is a one-line ConfigError."""
+    from .yaml_io import ConfigError
+
+    path = Path(run_dir) / STATUS_FILE
+    if not path.is_file():
+        return None
+    try:
+        rec = json.loads(path.read_bytes().decode("utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ConfigError(f"{run_dir}: {STATUS_FILE}: unreadable ({type(exc).__name__}; expected the run's status "
+                          f"record)") from None
+    if not isinstance(rec, dict) or rec.get("state") not in STATES:
+        raise ConfigError(f"{run_dir}: {STATUS_FILE}: no state of {', '.join(STATES)} (expected the run's status "
+                          f"record)")
+    return rec
 
 
 def meta_record(info, sim_time_s: float, wall_time_s: float, scenario: str, extra: Optional[Dict] = None,

@@ -20,7 +20,7 @@ import numpy as np
 
 from . import backend
 from .config import load_scenario, scenario_path
-from .outputs import RunDirectory, check_out_dir, clear_run_dir, meta_record
+from .outputs import RunDirectory, RunStatus, check_out_dir, clear_run_dir, meta_record
 
 NpzSet = Dict[str, np.ndarray]
 
@@ -126,9 +126,9 @@ def _screen_plate(s: Dict) -> List[str]:
 
 # --------------------------------------------------------------------------- static_load
 def _check_static(sc, source: str) -> None:
-    from .tire import check_static_dt
+    from .checks import check_static
 
-    check_static_dt(sc, source)
+    check_static(sc, source)
 
 
 def _simulate_static(sc, source: str, quiet: bool) -> Simulated:
@@ -154,9 +154,17 @@ def _screen_static(s: Dict) -> List[str]:
 
 # --------------------------------------------------------------------------- wheel
 def _check_wheel(sc, source: str) -> None:
-    from .simulation import tire_time_step
+    """The sub-step and its count, the phases against the terrain interval, the path on the grid,
+    the grid's memory and the terrain_state file (engine.checks)."""
+    from .checks import check_wheel
 
-    tire_time_step(sc, source)
+    check_wheel(sc, source)
+
+
+def _check_plate(sc, source: str) -> None:
+    from .checks import check_plate
+
+    check_plate(sc, source)
 
 
 def _simulate_wheel(sc, source: str, quiet: bool) -> Simulated:
@@ -192,21 +200,30 @@ def _screen_wheel(s: Dict) -> List[str]:
 
 
 KINDS: Dict[str, ScenarioKind] = {k.name: k for k in (
-    ScenarioKind("plate_load", _simulate_plate, _plot_plate, _screen_plate),
+    ScenarioKind("plate_load", _simulate_plate, _plot_plate, _screen_plate, check=_check_plate),
     ScenarioKind("static_load", _simulate_static, _plot_static, _screen_static, check=_check_static),
     ScenarioKind("wheel", _simulate_wheel, _plot_wheel, _screen_wheel, check=_check_wheel, vtk=True),
 )}
 
 
 # --------------------------------------------------------------------------- running
-def default_out_dir(kind: str) -> Path:
-    """``runs/<kind>_<timestamp>``, with ``-2``, ``-3``, ... if a run in the same second has it."""
-    base = Path("runs") / f"{kind}_{_dt.datetime.now().strftime('%Y%m%d-%H%M%S')}"
-    path, n = base, 1
-    while path.exists():
-        n += 1
+def default_out_dir(kind: str, scenario: Optional[str] = None) -> Path:
+    """``runs/<scenario>_<timestamp>-<n>`` (the scenario file's name, else the kind), where n
+    counts up from 1 past every run already there, so runs started in the same second, or
+    by several processes at once, each get a folder of their own (made here, empty)."""
+    name = Path(scenario).stem if scenario else kind
+    name = "".join(c if c.isalnum() or c in "-_." else "_" for c in name) or kind
+    base = Path("runs") / f"{name}_{_dt.datetime.now().strftime('%Y%m%d-%H%M%S')}"
+    n = 1
+    while True:
         path = base.with_name(f"{base.name}-{n}")
-    return path
+        try:
+            path.mkdir(parents=True)           # atomic: another process taking the name gets FileExistsError
+            return path
+        except FileExistsError:
+            n += 1
+        except OSError:                        # let check_out_dir report an unwritable runs/
+            return path
 
 
 def backend_overrides(arch: Optional[str], threads: Optional[int], precision: Optional[str]) -> List[str]:
@@ -221,6 +238,47 @@ def backend_overrides(arch: Optional[str], threads: Optional[int], precision: Op
     return out
 
 
+def _live_wheel_run(exc: BaseException):
+    """The WheelRun whose simulation raised ``exc``, found in the traceback's frames (the
+    ``self`` of WheelRun.run or the ``sim`` of run_wheel), or None if it was never built."""
+    from .simulation import WheelRun
+
+    tb, found = exc.__traceback__, None
+    while tb is not None:
+        loc = tb.tb_frame.f_locals
+        for name in ("self", "sim"):
+            if isinstance(loc.get(name), WheelRun):
+                found = loc[name]
+        tb = tb.tb_next
+    return found
+
+
+def keep_partial(run_dir: RunDirectory, sc, exc: BaseException) -> Dict[str, Any]:
+    """Write what an unfinished wheel run computed (its time series up to the last interval
+    recorded, the soil and Bekker memory, the contact snapshots taken) and a summary marked
+    incomplete; returns the fields for status.json (sim_time_s, partial, files)."""
+    sim = _live_wheel_run(exc) if sc.kind == "wheel" else None
+    if sim is None:
+        return {"partial": False}
+    from .simulation import WHEEL_COLUMNS
+
+    try:
+        table = sim.recorder.table()
+        fields = sim.fields()
+        snaps = list(sim.snapshots)
+    except Exception as read_exc:          # the backend itself failed: nothing can be read back
+        return {"partial": False, "partial_error": f"{type(read_exc).__name__}: {read_exc}"}
+    run_dir.write_csv("timeseries.csv", list(WHEEL_COLUMNS), table)
+    run_dir.write_npz("fields.npz", fields)
+    if snaps:
+        run_dir.write_npz("contact_snapshots.npz", snapshot_arrays(snaps))
+    run_dir.write_json("summary.json", {"scenario": sc.kind, "complete": False, "sim_time_s": sim.t,
+                                        "rows": int(len(table)), "tire": sc.tire.name, "soil": sc.soil.name,
+                                        "note": "an unfinished run: time series and fields up to sim_time_s; "
+                                                "no steady means"})
+    return {"partial": True, "sim_time_s": sim.t, "rows": int(len(table))}
+
+
 def run_scenario(path, overrides: Optional[List[str]] = None, out: Optional[Path] = None,
                  quiet: bool = True, arch: Optional[str] = None, threads: Optional[int] = None,
                  precision: Optional[str] = None, overwrite: Optional[bool] = None) -> RunResult:
@@ -229,51 +287,150 @@ def run_scenario(path, overrides: Optional[List[str]] = None, out: Optional[Path
     ``out`` is checked before anything is simulated (:func:`outputs.check_out_dir`): a file,
     a path below a file or an unwritable place is refused; ``overwrite=False`` (``terratire
     run``) also refuses a non-empty folder, ``True`` (``--overwrite``) clears it first, and
-    ``None`` writes into an existing folder as before."""
+    ``None`` writes into an existing folder as before.
+
+    The run directory holds ``status.json`` from the moment it is made (outputs.RunStatus):
+    ``running``, then ``complete``, ``failed`` or ``interrupted``.  A wheel run that fails or
+    is interrupted keeps what it computed (:func:`keep_partial`) before the exception goes on."""
     source = str(scenario_path(path))
     sc, resolved = load_scenario(source, list(overrides or []) + backend_overrides(arch, threads, precision))
     kind = KINDS[sc.kind]
-    if kind.check is not None:          # refuse a dt above its stability limit before anything is written
+    if kind.check is not None:          # refuse bad input (dt, grid, path, memory) before anything is written
         kind.check(sc, source)
-    out = check_out_dir(out if out is not None else default_out_dir(sc.kind), overwrite)
-    info = backend.init(sc.run.arch, sc.run.threads, sc.run.precision)
+    made, runs_existed = None, Path("runs").exists()
+    if out is None:
+        out = made = default_out_dir(sc.kind, source)
+    try:
+        out = check_out_dir(out, overwrite if made is None else None)
+        info = backend.init(sc.run.arch, sc.run.threads, sc.run.precision)
+    except BaseException:
+        if made is not None:              # the empty default folder (and runs/) were made here: leave nothing
+            for folder in (made, made.parent) if not runs_existed else (made,):
+                if folder.is_dir() and not any(folder.iterdir()):
+                    folder.rmdir()
+        raise
     if overwrite and out.is_dir():
         clear_run_dir(out)
     run_dir = RunDirectory(out)
-    res = kind.simulate(sc, source, quiet)
-    run_dir.write_yaml("config.yaml", resolved)
-    run_dir.write_csv("timeseries.csv", res.columns, res.timeseries)
-    run_dir.write_npz("fields.npz", res.fields)
-    for name, arrays in res.extra_npz.items():
-        run_dir.write_npz(name, arrays)
-    run_dir.write_json("summary.json", res.summary)
-    meta = meta_record(info, res.sim_time_s, res.wall_time_s, sc.kind, {"steps": res.n_steps}, res.first_interval)
-    run_dir.write_json("meta.json", meta)
-    if sc.figures:
-        kind.plot(run_dir, res.summary, res.columns, res.timeseries, res.fields, res.extra_npz)
-    if kind.vtk and sc.vtk:
-        from .vtk_export import export_run
+    status = RunStatus(run_dir, sc.kind, source)
+    simulated = False
+    try:
+        run_dir.write_yaml("config.yaml", resolved)
+        res = kind.simulate(sc, source, quiet)
+        simulated = True
+        run_dir.write_csv("timeseries.csv", res.columns, res.timeseries)
+        run_dir.write_npz("fields.npz", res.fields)
+        for name, arrays in res.extra_npz.items():
+            run_dir.write_npz(name, arrays)
+        run_dir.write_json("summary.json", res.summary)
+        meta = meta_record(info, res.sim_time_s, res.wall_time_s, sc.kind, {"steps": res.n_steps},
+                           res.first_interval)
+        run_dir.write_json("meta.json", meta)
+        if sc.figures:
+            kind.plot(run_dir, res.summary, res.columns, res.timeseries, res.fields, res.extra_npz)
+        if kind.vtk and sc.vtk:
+            from .vtk_export import export_run
 
-        run_dir.written += [p.name for p in export_run(run_dir.path)]
+            run_dir.written += [p.name for p in export_run(run_dir.path)]
+    except BaseException as exc:
+        state = "interrupted" if isinstance(exc, KeyboardInterrupt) else "failed"
+        kept = {"partial": False} if simulated else keep_partial(run_dir, sc, exc)
+        where = "after the simulation, writing its files" if simulated else "during the simulation"
+        message = " ".join(str(exc).split()) or type(exc).__name__
+        status.finish(state, message=f"{where}: {message}", **kept)
+        raise
+    status.finish("complete", sim_time_s=res.sim_time_s, partial=False)
     return RunResult(run_dir.path, sc.kind, res.summary, meta, res.columns, res.timeseries, run_dir.written)
 
 
-def load_run(run_dir: Path) -> Dict:
-    """Read a run directory back (config, summary, time series, fields)."""
+def _read_text(path: Path, run_dir: Path, what: str) -> str:
+    from .yaml_io import ConfigError
+
+    if not path.is_file():
+        raise ConfigError(f"{run_dir}: {path.name}: missing (expected {what} in a run directory)")
+    try:
+        return path.read_bytes().decode("utf-8")
+    except OSError as exc:
+        raise ConfigError(f"{run_dir}: {path.name}: cannot read it ({exc.strerror})") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"{run_dir}: {path.name}: not UTF-8 text (expected {what})") from None
+
+
+def read_timeseries(path: Path, run_dir: Path) -> Tuple[List[str], np.ndarray]:
+    """The header and rows of a run's ``timeseries.csv``; a truncated or damaged file is a
+    one-line ConfigError naming its line."""
+    from .yaml_io import ConfigError
+
+    lines = _read_text(path, run_dir, "timeseries.csv, a header and rows of numbers").splitlines()
+    if not lines or not lines[0].strip():
+        raise ConfigError(f"{run_dir}: timeseries.csv: empty (expected a header and rows of numbers)")
+    columns = lines[0].split(",")
+    rows = []
+    for n, line in enumerate(lines[1:], start=2):
+        cells = line.split(",")
+        try:
+            row = [float(c) for c in cells]
+        except ValueError:
+            row = None
+        if row is None or len(row) != len(columns):
+            raise ConfigError(f"{run_dir}: timeseries.csv: line {n}: {len(cells)} values where the header has "
+                              f"{len(columns)} columns, or not numbers (a truncated or damaged file; expected "
+                              f"rows of {len(columns)} numbers)")
+        rows.append(row)
+    return columns, np.array(rows, dtype=np.float64).reshape(len(rows), len(columns))
+
+
+def load_run(run_dir: Path, require_complete: bool = False) -> Dict:
+    """Read a run directory back (config, summary, time series, fields, status).
+
+    Every damaged or missing file is a one-line :class:`ConfigError` naming it: no
+    config.yaml, YAML or JSON that does not parse, a truncated timeseries.csv or fields.npz.
+    ``require_complete``: a run whose ``status.json`` says it did not finish is refused too."""
     import json
 
-    import yaml
+    from .checks import read_npz
+    from .config import read_yaml
+    from .outputs import read_status
+    from .yaml_io import ConfigError
 
     run_dir = Path(run_dir)
-    out = {"config": yaml.safe_load((run_dir / "config.yaml").read_text()),
-           "summary": json.loads((run_dir / "summary.json").read_text()),
-           "meta": json.loads((run_dir / "meta.json").read_text())}
-    ts = run_dir / "timeseries.csv"
-    out["timeseries_columns"] = ts.read_text().splitlines()[0].split(",")
-    out["timeseries"] = np.loadtxt(ts, delimiter=",", skiprows=1, ndmin=2)
-    with np.load(run_dir / "fields.npz") as f:
-        out["fields"] = {k: f[k] for k in f.files}
+    if not run_dir.is_dir():
+        raise ConfigError(f"{run_dir}: not a folder (expected a run directory)")
+    status = read_status(run_dir)
+    if require_complete and status is not None and status.get("state") != "complete":
+        raise ConfigError(f"{run_dir}: status.json: the run is {describe_status(status)} (expected a complete run)")
+    if not (run_dir / "config.yaml").is_file():
+        raise ConfigError(f"{run_dir}: config.yaml: missing (expected the run's resolved config; not a complete "
+                          f"run directory)")
+    config = read_yaml(run_dir / "config.yaml")
+    if config.get("kind") not in KINDS:
+        raise ConfigError(f"{run_dir}: config.yaml: kind: {config.get('kind')!r} (expected one of {', '.join(KINDS)})")
+    out = {"config": config, "status": status}
+    for name, required in (("summary.json", True), ("meta.json", False)):
+        path = run_dir / name
+        if not path.is_file() and not required:
+            out[name.split(".")[0]] = None
+            continue
+        try:
+            rec = json.loads(_read_text(path, run_dir, "a JSON record"))
+        except json.JSONDecodeError as exc:
+            raise ConfigError(f"{run_dir}: {name}: line {exc.lineno}: not valid JSON ({exc.msg}; expected the "
+                              f"run's JSON record)") from None
+        if not isinstance(rec, dict):
+            raise ConfigError(f"{run_dir}: {name}: a JSON {type(rec).__name__}, not a record (expected a mapping)")
+        out[name.split(".")[0]] = rec
+    out["timeseries_columns"], out["timeseries"] = read_timeseries(run_dir / "timeseries.csv", run_dir)
+    out["fields"] = read_npz(run_dir / "fields.npz", "fields.npz", str(run_dir))
     return out
+
+
+def describe_status(status: Dict) -> str:
+    """``interrupted at t = 1.2 s`` and the like, for messages about an incomplete run."""
+    state = status.get("state", "unknown")
+    t = status.get("sim_time_s")
+    where = f" at t = {t:.4g} s" if isinstance(t, (int, float)) else ""
+    msg = f": {status['message']}" if status.get("message") else ""
+    return f"{state}{where}{msg}"
 
 
 def snapshot_arrays(snapshots: List[Dict]) -> Dict[str, np.ndarray]:
@@ -282,14 +439,20 @@ def snapshot_arrays(snapshots: List[Dict]) -> Dict[str, np.ndarray]:
 
 
 def replot(run_dir: Path) -> List[str]:
-    """Redraw the figures of a finished run from its files."""
-    run = load_run(run_dir)
+    """Redraw the figures of a finished run from its files; an incomplete or damaged run is a
+    one-line ConfigError before anything is drawn."""
+    from .checks import read_npz
+    from .yaml_io import ConfigError
+
+    run = load_run(run_dir, require_complete=True)
     rd = RunDirectory(run_dir)
-    extra = {}
-    for p in sorted(Path(run_dir).glob("*.npz")):
-        if p.name != "fields.npz":
-            with np.load(p) as f:
-                extra[p.name] = {k: f[k] for k in f.files}
-    KINDS[run["config"]["kind"]].plot(rd, run["summary"], run["timeseries_columns"], run["timeseries"],
-                                      run["fields"], extra)
+    extra = {p.name: read_npz(p, p.name, str(run_dir)) for p in sorted(Path(run_dir).glob("*.npz"))
+             if p.name != "fields.npz"}
+    try:
+        KINDS[run["config"]["kind"]].plot(rd, run["summary"], run["timeseries_columns"], run["timeseries"],
+                                          run["fields"], extra)
+    except (KeyError, IndexError, TypeError, ValueError) as exc:
+        raise ConfigError(f"{run_dir}: the run's files do not fit together ({type(exc).__name__}: "
+                          f"{' '.join(str(exc).split())}; expected summary.json, timeseries.csv and fields.npz "
+                          f"of one run)") from None
     return rd.written

@@ -116,16 +116,14 @@ class WheelRun:
         return sum(max(1, int(round(ph.duration_s / self.steps["terrain_dt"]))) for ph in self.sc.phases)
 
     def load_state(self, path: Path, source: str) -> None:
-        """Start from the soil an earlier run left (its fields.npz)."""
-        if not path.is_file():
-            raise ConfigError(f"{source}: terrain_state: file not found: {path} (expected a run's fields.npz)")
-        with np.load(path) as f:
-            if "density" not in f.files or f["density"].shape != tuple(self.terrain.shape):
-                raise ConfigError(f"{source}: terrain_state: {path} does not hold a density field of shape "
-                                  f"{tuple(self.terrain.shape)} (expected a fields.npz of the same grid)")
-            self.terrain.load_state({k: f[k] for k in f.files})
-            if "bekker_lowest" in f.files:
-                self.contact.lowest.from_numpy(f["bekker_lowest"].astype(self.info.real_np))
+        """Start from the soil an earlier run left (its fields.npz), read and checked by
+        engine.checks.read_terrain_state (every array's shape, finite values, a readable npz)."""
+        from .checks import read_terrain_state
+
+        arrays = read_terrain_state(path, self.sc.terrain, source)
+        self.terrain.load_state(arrays)
+        if "bekker_lowest" in arrays:
+            self.contact.lowest.from_numpy(arrays["bekker_lowest"].astype(self.info.real_np))
 
     def rut_map(self) -> np.ndarray:
         """(nx, ny) rut depth now (m, positive down): the Bekker memory after Wong's

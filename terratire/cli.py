@@ -55,6 +55,24 @@ class BadInput(Exception):
     """Raised for input errors that the CLI reports with exit code 2."""
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised where the interpreter is when it arrives so that it takes the same clean
+    stop as Ctrl-C (the run directory marked interrupted, partial results kept, temporary
+    folders removed by the finally blocks on the way out); exit 143 instead of 130."""
+
+
+def _on_sigterm(signum, frame):
+    raise Terminated()
+
+
+class Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line, as every other bad input is (exit 2)."""
+
+    def error(self, message):
+        self.exit(2, f"terratire: error: {self.prog}: {' '.join(message.split())} "
+                     f"(see '{self.prog} --help')\n")
+
+
 def _common_run_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--arch", choices=["cpu", "cuda", "auto"], help="compute backend (default: config's run.arch)")
     p.add_argument("--threads", type=int, help="CPU threads (default: all cores)")
@@ -66,7 +84,7 @@ def _common_run_flags(p: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="terratire",
         description="Taichi-accelerated terrain-and-tire engine for off-road vehicles on soft soil.",
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -303,11 +321,12 @@ def summary_screen(res) -> str:
 
 
 def cmd_plot(args) -> int:
+    from .engine.outputs import RUN_FILES
     from .engine.runner import replot
 
-    if not (args.run_dir / "summary.json").is_file():
+    if not args.run_dir.is_dir() or not any((args.run_dir / n).is_file() for n in RUN_FILES + ("fields.npz",)):
         raise BadInput(f"{args.run_dir}: not a run directory (expected summary.json, config.yaml, fields.npz)")
-    for name in replot(args.run_dir):
+    for name in replot(args.run_dir):          # a damaged or incomplete run: one line, exit 2
         print(args.run_dir / name)
     if args.vtk:
         from .engine.vtk_export import export_run
@@ -400,6 +419,34 @@ COMMANDS = {"run": cmd_run, "plot": cmd_plot, "info": cmd_info, "bench": cmd_ben
 
 
 def main(argv=None) -> int:
+    """Exit codes: 0 success, 1 run failure, 2 bad input, 130 interrupted (SIGINT), 143
+    terminated (SIGTERM), 141 stdout closed early (``terratire plot RUN | head -1``)."""
+    import signal
+    import threading
+
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _on_sigterm) if main_thread else None
+    try:
+        rc = _main(argv)
+        sys.stdout.flush()
+        return rc
+    except BrokenPipeError:                 # the reader went away: no traceback, no second error at exit
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+        except (OSError, ValueError, io.UnsupportedOperation):
+            pass
+        return 141
+    except KeyboardInterrupt as exc:      # before the command started (imports, argument parsing)
+        print("terratire: " + ("terminated (SIGTERM)" if isinstance(exc, Terminated) else "interrupted (SIGINT)"),
+              file=sys.stderr)
+        return 143 if isinstance(exc, Terminated) else 130
+    finally:
+        if main_thread:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv[:2] == ["calibrate", "soil"]:          # terratire calibrate soil SOIL.yaml ...
         argv = ["calibrate-soil"] + argv[2:]
@@ -417,9 +464,11 @@ def main(argv=None) -> int:
     except (ConfigError, BadInput, BackendError) as exc:
         print(f"terratire: error: {exc}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print("terratire: interrupted", file=sys.stderr)
-        return 1
+    except KeyboardInterrupt as exc:      # Ctrl-C, or SIGTERM (Terminated): the run directory says so
+        terminated = isinstance(exc, Terminated)
+        print(f"terratire: {'terminated (SIGTERM)' if terminated else 'interrupted (SIGINT)'}; a run directory "
+              f"made is marked interrupted in its status.json", file=sys.stderr)
+        return 143 if terminated else 130
     except RuntimeError as exc:           # a run that failed (diverged, backend fault): exit 1
         print(f"terratire: run failed: {exc}", file=sys.stderr)
         return 1

@@ -4,8 +4,12 @@ directory left behind.  None of them may start a simulation: ``backend.init`` is
 fail the test if it is reached, so validation must happen before Taichi is initialised.
 """
 import errno
+import json
 import os
+import pickle
 from pathlib import Path
+
+import numpy as np
 
 import pytest
 
@@ -17,6 +21,38 @@ PLATE = "plate_load"
 STATIC = "static_load_ltx"
 FAST = "rolling_ltx_fast"
 LTX = str(CONFIGS / "tires" / "michelin_ltx_at2.yaml")
+SETTLE = "settle_ltx"       # a wheel run that stays put: its grid at 0.1 m is 12 x 8 x 20 cells
+SMALL = ["--set", "terrain.spacing_m=0.1"]
+STATE_SHAPE = (12, 8, 20)
+
+
+def terrain_state_arrays(shape=STATE_SHAPE, spacing=0.1, cell=0.025):
+    """A valid fields.npz for settle_ltx at terrain.spacing_m 0.1 (every array load_state reads)."""
+    nx, ny, nz = shape
+    a = {k: np.zeros(shape) for k in ("density_change", "sigma_z_max", "energy", "energy_plastic", "sigma_prev",
+                                      "power", "energy_recoverable")}
+    a.update(density=np.full(shape, 1400.0), rho_plastic=np.full(shape, 1400.0), bekker_lowest=np.zeros((nx, ny)),
+             surface_height=np.zeros((nx, ny)), precompression_stress=np.full(nz, 5e4),
+             grid_origin=np.array([-0.6, -0.4, -0.5]), grid_spacing=np.array([spacing, spacing, cell]))
+    return a
+
+
+def _run_dir(folder, damage=None):
+    """A complete-looking run directory (no simulation behind it), then ``damage(folder)``."""
+    folder.mkdir()
+    (folder / "config.yaml").write_text("kind: plate_load\n")
+    (folder / "summary.json").write_text(json.dumps({"scenario": "plate_load", "plates": []}))
+    (folder / "timeseries.csv").write_text("t_s,x_m\n0.1,1.0\n0.2,2.0\n")
+    np.savez(folder / "fields.npz", density=np.ones((2, 2, 2)))
+    (folder / "status.json").write_text(json.dumps({"state": "complete"}))
+    if damage:
+        damage(folder)
+    return folder
+
+
+def _truncate(path, keep=0.5):
+    data = path.read_bytes()
+    path.write_bytes(data[: int(len(data) * keep)])
 
 
 def _files(tmp):
@@ -63,6 +99,57 @@ def _files(tmp):
     f["tir_metres"].write_text(tir.replace("'mm'", "'m'").replace("'millimeter'", "'meter'"))
     f["tir_width0"] = tmp / "width0.tir"
     f["tir_width0"].write_text(tir.replace("WIDTH = 235.0", "WIDTH = -235.0"))
+    # damaged run directories for plot
+    runs = tmp / "rundirs"
+    runs.mkdir()
+    f["run_no_config"] = _run_dir(runs / "no_config", lambda d: (d / "config.yaml").unlink())
+    f["run_bad_fields"] = _run_dir(runs / "bad_fields", lambda d: _truncate(d / "fields.npz"))
+    f["run_bad_csv"] = _run_dir(runs / "bad_csv", lambda d: (d / "timeseries.csv").write_text("t_s,x_m\n0.1,1.0\n0.2"))
+    f["run_text_in_csv"] = _run_dir(runs / "text_csv", lambda d: (d / "timeseries.csv").write_text("t_s,x_m\n0.1,ab\n"))
+    f["run_no_csv"] = _run_dir(runs / "no_csv", lambda d: (d / "timeseries.csv").unlink())
+    f["run_garbage_summary"] = _run_dir(runs / "garbage_summary",
+                                        lambda d: (d / "summary.json").write_bytes(b"{\"scenario\": \x00\xff garbage"))
+    f["run_list_summary"] = _run_dir(runs / "list_summary", lambda d: (d / "summary.json").write_text("[1, 2]"))
+    f["run_bad_kind"] = _run_dir(runs / "bad_kind", lambda d: (d / "config.yaml").write_text("kind: wheels\n"))
+    f["run_running"] = _run_dir(runs / "running", lambda d: (d / "status.json").write_text(
+        json.dumps({"state": "running", "started": "2026-12-15T18:00:00+00:00"})))
+    f["run_interrupted"] = _run_dir(runs / "interrupted", lambda d: (d / "status.json").write_text(
+        json.dumps({"state": "interrupted", "sim_time_s": 1.25, "message": "during the simulation: "})))
+    f["run_failed"] = _run_dir(runs / "failed", lambda d: (d / "status.json").write_text(
+        json.dumps({"state": "failed", "sim_time_s": 0.5, "message": "the run diverged at t = 0.5 s"})))
+    f["run_garbage_status"] = _run_dir(runs / "garbage_status", lambda d: (d / "status.json").write_text("{oops"))
+    f["run_empty"] = runs / "empty"
+    f["run_empty"].mkdir()
+    # terrain_state files for settle_ltx at terrain.spacing_m 0.1
+    st = tmp / "states"
+    st.mkdir()
+    np.savez(st / "good.npz", **terrain_state_arrays())
+    f["ts_truncated"] = st / "truncated.npz"
+    f["ts_truncated"].write_bytes((st / "good.npz").read_bytes()[:3000])
+    corrupt = bytearray((st / "good.npz").read_bytes())
+    corrupt[200:400] = b"x" * 200
+    f["ts_corrupt"] = st / "corrupt.npz"
+    f["ts_corrupt"].write_bytes(bytes(corrupt))
+    f["ts_text"] = st / "text.npz"
+    f["ts_text"].write_text("density: 1400\n")
+    f["ts_pickle"] = st / "pickle.npz"
+    f["ts_pickle"].write_bytes(pickle.dumps({"density": [1400.0]}))
+    f["ts_objects"] = st / "objects.npz"
+    np.savez(f["ts_objects"], density=np.array([{"x": 1}], dtype=object))
+    f["ts_npy"] = st / "lone.npy"
+    np.save(f["ts_npy"], np.ones(STATE_SHAPE))
+    for name, change in (("ts_shape_density", {"density": np.ones((5, 5, 5))}),
+                         ("ts_shape_sigma_prev", {"sigma_prev": np.zeros((12, 8, 19))}),
+                         ("ts_shape_lowest", {"bekker_lowest": np.zeros((8, 12))}),
+                         ("ts_nan", {"energy": np.full(STATE_SHAPE, np.nan)}),
+                         ("ts_inf_density", {"density": np.full(STATE_SHAPE, np.inf)}),
+                         ("ts_zero_density", {"density": np.zeros(STATE_SHAPE)}),
+                         ("ts_other_spacing", {"grid_spacing": np.array([0.05, 0.05, 0.025])}),
+                         ("ts_complex", {"power": np.zeros(STATE_SHAPE, dtype=complex)})):
+        f[name] = st / f"{name[3:]}.npz"
+        np.savez(f[name], **{**terrain_state_arrays(), **change})
+    f["ts_no_density"] = st / "no_density.npz"
+    np.savez(f["ts_no_density"], bekker_lowest=np.zeros((12, 8)))
     return f
 
 
@@ -172,12 +259,108 @@ ROWS = [
      ["--loads nan", "finite"]),
     ("calibrate_soil_nan_size", ["calibrate", "soil", "silt_loam", "--sizes", "nan", "0.2", "--out", "{tmp}/o.yaml"],
      ["--sizes nan", "finite"]),
+    # 7. no tracebacks: --set past the end of a list, inf where an int is made, plate and static inputs
+    ("set_index_past_end_middle", ["run", SC, "--set", "phases.9.duration_s=1"],
+     ["rolling_ltx.yaml", "--set phases.9.duration_s", "'phases.9'", "list index out of range", "below 2"]),
+    ("set_index_past_end_soil", ["run", SC, "--set", "soil.layers.99.froehlich_nu=4"],
+     ["'soil.layers.99'", "list index out of range"]),
+    ("set_index_not_a_number", ["run", SC, "--set", "phases.first.duration_s=1"], ["'phases.first'", "out of range"]),
+    ("set_index_past_end_last", ["run", SC, "--set", "phases.5=1"], ["--set phases.5", "list index out of range"]),
+    ("set_into_a_number", ["run", SC, "--set", "start_x_m.a=1"], ["start_x_m", "valid number"]),
+    ("inf_terrain_dt", ["run", SC, "--set", "coupling.terrain_dt_s=.inf"], ["coupling.terrain_dt_s", "finite"]),
+    ("inf_cells_per_column", ["run", SC, "--set", "terrain.cells_per_column=.inf"], ["terrain.cells_per_column"]),
+    ("plate_negative_pressure", ["run", PLATE, "--set", "load.peak_pressures_pa=[60e3,-1e5]"],
+     ["plate_load.yaml", "load.peak_pressures_pa.1", "greater than 0"]),
+    ("plate_dt_longer_than_test", ["run", PLATE, "--set", "dt_s=50"],
+     ["plate_load.yaml", "dt_s: 50 s", "longer than load.ramp_s", "the whole test is 8.25 s"]),
+    ("plate_dt_absurd", ["run", PLATE, "--set", "dt_s=1e9"], ["dt_s", "less than or equal to 100"]),
+    ("plate_negative_size", ["run", PLATE, "--set", "plate.sizes_m=[0.1,-0.2]"], ["plate.sizes_m.1"]),
+    ("static_load_inf", ["run", STATIC, "--set", "loads_n=[5128,.inf]"], ["static_load_ltx.yaml", "loads_n.1",
+                                                                          "finite"]),
+    ("static_load_negative", ["run", STATIC, "--set", "loads_n=[-5128]"], ["loads_n.0", "greater than 0"]),
+    ("static_measured_nan", ["run", STATIC, "--set", "measured_deflection_m=[.nan,0.05]"],
+     ["measured_deflection_m.0", "finite"]),
+    # 8. plot on a damaged or unfinished run directory
+    ("plot_missing_config", ["plot", "{run_no_config}"], ["no_config", "config.yaml: missing"]),
+    ("plot_truncated_fields", ["plot", "{run_bad_fields}"], ["bad_fields", "fields.npz", "truncated or corrupt"]),
+    ("plot_truncated_timeseries", ["plot", "{run_bad_csv}"], ["bad_csv", "timeseries.csv: line 3", "truncated"]),
+    ("plot_text_in_timeseries", ["plot", "{run_text_in_csv}"], ["timeseries.csv: line 2", "not numbers"]),
+    ("plot_missing_timeseries", ["plot", "{run_no_csv}"], ["no_csv", "timeseries.csv: missing"]),
+    ("plot_garbage_summary", ["plot", "{run_garbage_summary}"], ["garbage_summary", "summary.json"]),
+    ("plot_summary_not_a_record", ["plot", "{run_list_summary}"], ["summary.json", "not a record"]),
+    ("plot_unknown_kind", ["plot", "{run_bad_kind}"], ["config.yaml: kind: 'wheels'"]),
+    ("plot_running_run", ["plot", "{run_running}"], ["status.json", "the run is running", "expected a complete run"]),
+    ("plot_interrupted_run", ["plot", "{run_interrupted}"], ["the run is interrupted at t = 1.25 s"]),
+    ("plot_failed_run", ["plot", "{run_failed}"], ["the run is failed at t = 0.5 s", "diverged"]),
+    ("plot_garbage_status", ["plot", "{run_garbage_status}"], ["status.json: unreadable"]),
+    ("plot_empty_folder", ["plot", "{run_empty}"], ["empty", "not a run directory"]),
+    ("plot_no_folder", ["plot", "{tmp}/nothing_here"], ["nothing_here", "not a run directory"]),
+    # 9. terrain_state checked before the run directory exists
+    ("terrain_state_missing", ["run", SETTLE, *SMALL, "--set", "terrain_state={tmp}/nope.npz"],
+     ["settle_ltx.yaml", "terrain_state", "file not found"]),
+    ("terrain_state_truncated", ["run", SETTLE, *SMALL, "--set", "terrain_state={ts_truncated}"],
+     ["terrain_state", "truncated.npz", "truncated or corrupt"]),
+    ("terrain_state_corrupt", ["run", SETTLE, *SMALL, "--set", "terrain_state={ts_corrupt}"],
+     ["corrupt.npz", "truncated or corrupt"]),
+    ("terrain_state_not_npz", ["run", SETTLE, *SMALL, "--set", "terrain_state={ts_text}"],
+     ["text.npz", "not an .npz (zip) archive"]),
+    ("terrain_state_pickle", ["run", SETTLE, *SMALL, "--set", "terrain_state={ts_pickle}"],
+     ["pickle.npz", "a Python pickle, refused"]),
+    ("terrain_state_object_arrays", ["run", SETTLE, *SMALL, "--set", "terrain_state={ts_objects}"],
+     ["objects.npz", "pickled Python objects, refused"]),
+    ("terrain_state_lone_npy", ["run", SETTLE, *SMALL, "--set", "terrain_state={ts_npy}"], ["single .npy array"]),
+    ("terrain_state_density_shape", ["run", SETTLE, *SMALL, "--set", "terrain_state={ts_shape_density}"],
+     ["density has shape (5, 5, 5)", "expected (12, 8, 20)"]),
+    ("terrain_state_other_array_shape", ["run", SETTLE, *SMALL, "--set", "terrain_state={ts_shape_sigma_prev}"],
+     ["sigma_prev has shape (12, 8, 19)"]),
+    ("terrain_state_memory_shape", ["run", SETTLE, *SMALL, "--set", "terrain_state={ts_shape_lowest}"],
+     ["bekker_lowest has shape (8, 12)", "expected (12, 8)"]),
+    ("terrain_state_nan", ["run", SETTLE, *SMALL, "--set", "terrain_state={ts_nan}"],
+     ["energy holds 1920 NaN or infinite values"]),
+    ("terrain_state_inf_density", ["run", SETTLE, *SMALL, "--set", "terrain_state={ts_inf_density}"],
+     ["density holds", "infinite"]),
+    ("terrain_state_zero_density", ["run", SETTLE, *SMALL, "--set", "terrain_state={ts_zero_density}"],
+     ["density has values <= 0"]),
+    ("terrain_state_other_grid", ["run", SETTLE, *SMALL, "--set", "terrain_state={ts_other_spacing}"],
+     ["grid_spacing [0.05, 0.05, 0.025]", "same grid"]),
+    ("terrain_state_complex", ["run", SETTLE, *SMALL, "--set", "terrain_state={ts_complex}"],
+     ["power is of type complex128"]),
+    ("terrain_state_no_density", ["run", SETTLE, *SMALL, "--set", "terrain_state={ts_no_density}"],
+     ["no density array"]),
+    ("terrain_state_whole_grid", ["run", SETTLE, "--set", "terrain_state={ts_nan}"],
+     ["density has shape (12, 8, 20)", "expected (60, 40, 20)"]),
+    # 10. refused before allocating: memory, sub-steps, intervals, a path off the grid
+    ("grid_beyond_memory", ["run", SC, "--set", "terrain.spacing_m=1e-3"],
+     ["terrain: 6000 x 1000 x 20", "need about 23.2 GiB", "more than the 16 GiB available"]),
+    ("grid_beyond_taichi_field", ["run", SC, "--set", "terrain.spacing_m=1e-4"],
+     ["1.2e+10 cells exceed", "one Taichi field"]),
+    ("substeps_beyond_bound", ["run", SC, "--set", "tire_dt_s=1e-12"],
+     ["tire_dt_s: 1e-12 s gives 2e+09 sub-steps", "at most 100000"]),
+    ("tire_dt_above_limit", ["run", SC, "--set", "tire_dt_s=0.005"], ["tire_dt_s", "above the stability limit"]),
+    ("terrain_interval_beyond_phase", ["run", SC, "--set", "coupling.terrain_dt_s=0.5"],
+     ["phases.0.duration_s: 0.3 s is shorter than one terrain interval", "coupling.terrain_dt_s = 0.5 s"]),
+    ("terrain_interval_absurd", ["run", SC, "--set", "coupling.terrain_dt_s=100"],
+     ["coupling.terrain_dt_s", "less than or equal to 1"]),
+    ("path_leaves_grid", ["run", FAST, "--set", "phases.1.duration_s=30"],
+     ["rolling_ltx_fast.yaml", "x = 0..30 m", "off the grid's x = -0.8..5.2 m", "terrain.length_m >= 30.8 m"]),
+    ("path_starts_off_grid", ["run", SC, "--set", "start_x_m=-5"], ["x = -5..0 m", "terrain.origin_m x <= -5 m"]),
+    ("path_leaves_centred_grid", ["run", SETTLE, "--set", "phases.0.drivers.forward_speed_m_s=2"],
+     ["settle_ltx.yaml", "terrain.length_m >=", "centred on x = 0"]),
+    # 11. argparse errors are one line too
+    ("argparse_missing_scenario", ["run"], ["terratire run", "required: scenario", "--help"]),
+    ("argparse_unknown_flag", ["run", SC, "--frobnicate"], ["unrecognized arguments: --frobnicate"]),
+    ("argparse_bad_int", ["run", SC, "--threads", "two"], ["--threads", "invalid int value: 'two'"]),
+    ("argparse_bad_choice", ["run", SC, "--arch", "gpu"], ["--arch", "invalid choice: 'gpu'"]),
+    ("argparse_no_command", [], ["terratire", "required"]),
 ]
 
 
 @pytest.fixture
 def no_simulation(monkeypatch):
-    from terratire.engine import backend
+    from terratire.engine import backend, checks
+
+    # the same available memory on every machine, for the memory rows
+    monkeypatch.setattr(checks, "available_memory_bytes", lambda: 16 * 2 ** 30)
 
     def refuse(*a, **k):
         raise AssertionError("backend.init reached: a bad input started a simulation")
@@ -213,10 +396,13 @@ def test_bad_input_is_one_line_exit_2(argv, needles, tmp_path, monkeypatch, caps
     files = {k: str(v) for k, v in made.items()}
     out = tmp_path / "out"
     argv = [a.format(tmp=tmp_path, **files) for a in argv]
-    if argv[0] == "run" and "--out" not in argv:
+    if argv[:1] == ["run"] and "--out" not in argv:
         argv += ["--out", str(out)]
     before = _tree(tmp_path)
-    rc = cli(argv)
+    try:
+        rc = cli(argv)
+    except SystemExit as exc:               # argparse exits (one line through Parser.error)
+        rc = exc.code
     err = capsys.readouterr().err
     assert rc == 2, err
     lines = err.strip().splitlines()
