@@ -286,6 +286,63 @@ class WheelRun:
         out["rut_depth"] = out["bekker_rut"] - (surface if self.sc.coupling.terrain_feedback else 0.0)
         return out
 
+    # ------------------------------------------------------------------ reuse (engine.study)
+    def rewind(self, sc: WheelScenario, source: str = "<scenario>") -> "WheelRun":
+        """Return this run to the state it had just after construction, now for ``sc``; returns self.
+
+        ``sc`` must have this run's static signature (engine.study.static_signature): the
+        same tire, soil, grid, stress, contact, coupling, tire_dt_s, terrain_state and
+        backend; only the drivers, phases, passes, start position, snapshot times, steady
+        window and outputs may differ.  Every field is kept, so the kernels Taichi compiled
+        for them (keyed on the state blocks and fields passed as ``ti.template()``) run
+        again without compiling or loading from the offline cache: a sweep worker pays the
+        start-up once per signature.  A rewound run gives the same results as a new
+        ``WheelRun(sc)``, bit for bit (tests/test_study.py).
+        """
+        steps = tire_time_step(sc, source)
+        if steps["n_sub"] != self.steps["n_sub"] or steps["dt"] != self.steps["dt"]:
+            raise ValueError("rewind: the scenario's tire sub-step differs from this run's; build a new WheelRun")
+        self.sc, self.steps = sc, steps
+        tire, contact = self.tire, self.contact
+        # the tire as Tire.__init__ leaves it: node state and work arrays zero, default
+        # parameters, placed undeformed 10 mm above z = R_u
+        for f in (tire.pos, tire.vel, tire.d, tire.dd, tire.f_elem, tire.f_contact, tire.axis_c, tire.axis_r,
+                  tire.contact_total, tire.energy_out):
+            f.fill(0.0)
+        tire.set_params()
+        tire.place(height=sc.tire.unloaded_radius_m + 0.01)
+        # the contact: node state, and the Bekker memory and surface of an untouched grid
+        contact.reset_nodes()
+        contact.lowest.fill(0.0)
+        contact.own_surface.fill(0.0)
+        self.terrain.reset()
+        # what Terrain.reset leaves as the last run left it (the load list past its count, the
+        # loads' box, the decay cache): written before they are read, cleared all the same so
+        # that the state is a new run's field for field (tests/test_study.py)
+        for name in ("load_xy", "load_force", "load_axis", "load_half", "bbox", "decay"):
+            if getattr(self.terrain, name, None) is not None:
+                getattr(self.terrain, name).fill(0)
+        self.terrain._decay_dt = None
+        if sc.terrain_state:
+            self.load_state(Path(sc.terrain_state), source)
+        self.surface_work.fill(0.0)
+        self.heading.fill(0.0)
+        self._heading_of = None
+        self.zero_totals.fill(0.0)
+        # the recorder: empty; its buffer (a kernel argument) kept when it is large enough
+        chunk = max(1, min(2048, self.rows_per_pass() * sc.passes))
+        if chunk <= self.recorder.chunk:
+            self.recorder.buffer.fill(0.0)
+            self.recorder.row = 0
+            self.recorder._host = []
+        else:
+            self.recorder = Recorder(WHEEL_COLUMNS, chunk=chunk)
+        self.t = 0.0
+        self.stage_s = {k: 0.0 for k in STAGES}
+        self.snapshots = []
+        self.pass_ruts = []
+        return self
+
 
 def steady_means(table: np.ndarray, t_end: float, window_s: float) -> Dict[str, float]:
     """Means of the wheel columns over [t_end - window, t_end]."""
@@ -303,9 +360,16 @@ def steady_means(table: np.ndarray, t_end: float, window_s: float) -> Dict[str, 
             "surface_work_j": rows[-1, c["surface_work_j"]], "max_pressure_pa": m[c["max_pressure_pa"]]}
 
 
-def run_wheel(sc: WheelScenario, source: str = "<scenario>", quiet: bool = True) -> Dict:
-    """Run a wheel scenario; returns tables, fields, snapshots and the summary."""
-    sim = WheelRun(sc, source, quiet)
+def run_wheel(sc: WheelScenario, source: str = "<scenario>", quiet: bool = True,
+              sim: Optional[WheelRun] = None) -> Dict:
+    """Run a wheel scenario; returns tables, fields, snapshots and the summary.
+
+    ``sim``: a :class:`WheelRun` built for ``sc`` or rewound to it (:meth:`WheelRun.rewind`),
+    to reuse its fields and compiled kernels; None builds a new one."""
+    if sim is None:
+        sim = WheelRun(sc, source, quiet)
+    elif sim.sc is not sc:
+        raise ValueError("run_wheel: sim was built for another scenario (call sim.rewind(sc) first)")
     res = sim.run()
     window = sc.steady_window_s or 0.5 * sc.phases[-1].duration_s
     passes = []

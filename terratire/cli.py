@@ -35,10 +35,12 @@ EXAMPLES = {
   terratire bench rolling --threads 1 2 --seconds 2
   terratire bench all --quick              # every case, then perf/results/scaling.png""",
     "sweep": """examples:
+  terratire sweep thesis_slip                  # a shipped study; runs/study_thesis_slip, rerun to resume
+  terratire sweep my_study.yaml --workers 2 --threads 1 --out runs/my_study
+  terratire sweep my_study.yaml --scheduler tcp://head-node:8786     # an existing Dask cluster
   terratire sweep configs/scenarios/multipass_rigid.yaml --vary drivers.slip_ratio=0,0.1,0.2,0.4 \
       --set passes=1 --out runs/sweep_slip
-  terratire sweep configs/scenarios/rolling_ltx.yaml --vary drivers.slip_ratio=0,0.1,0.3 \
-      --vary drivers.vertical_load_n=2000,4000 --set coupling.terrain=false --jobs 2""",
+  terratire sweep rolling_ltx_fast --vary soil=sandy_loam_11,clay_loam --vary drivers.vertical_load_n=2000,4000""",
     "validate": """examples:
   terratire validate --out runs/validate
   terratire validate --quick --cases bekker_closed_form multipass""",
@@ -130,19 +132,34 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quick", action="store_true", help="smaller problems and fewer repeats")
     p.add_argument("--out", type=Path, default=Path("perf/results"))
 
-    p = sub.add_parser("sweep", help="run a scenario over a grid of parameter values",
-                       description="Run a scenario once per combination of the --vary lists; each point gets its "
-                                   "own run directory, and sweep.csv and sweep_curves.png collect the headline "
-                                   "numbers (drawbar pull, torque, sinkage, ...).",
+    p = sub.add_parser("sweep", help="run a study file, or a scenario over --vary lists, on Dask",
+                       description="Run a study (configs/studies/*.yaml: a base scenario, axes of values, repeats, "
+                                   "a filter; docs/studies.md), or a scenario once per combination of the --vary "
+                                   "lists. Every point is validated first, then run on a Dask LocalCluster sized "
+                                   "to the machine (or the cluster of --scheduler); each worker starts Taichi once "
+                                   "and reuses its compiled kernels. Each point gets its own run directory; "
+                                   "results.csv gains a row per finished point; rerunning the same command "
+                                   "resumes; sweep_curves.png, sweep_map.png and sweep_risk.png are drawn at the "
+                                   "end.",
                        epilog=EXAMPLES["sweep"], formatter_class=fmt)
-    p.add_argument("scenario", type=Path)
-    p.add_argument("--vary", action="append", required=True, metavar="dotted.key=v1,v2,...",
-                   help="values of one config key (repeatable: the sweep is the product)")
+    p.add_argument("target", type=Path, metavar="STUDY_OR_SCENARIO",
+                   help="a study file or shipped study name (thesis_slip); a scenario with --vary")
+    p.add_argument("--vary", action="append", default=[], metavar="dotted.key=v1,v2,...",
+                   help="values of one config key of SCENARIO (repeatable: the sweep is the product)")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="dotted.key=value",
-                   help="fixed overrides for every point")
-    p.add_argument("--jobs", type=int, default=1, help="points run in parallel (worker processes)")
-    p.add_argument("--threads", type=int, help="CPU threads per point")
-    p.add_argument("--out", type=Path, default=None, help="sweep folder (default: a new runs/sweep_<timestamp>-<n>)")
+                   help="fixed overrides for every point (after the study's own set)")
+    p.add_argument("--workers", type=int, help="LocalCluster worker processes (default: CPU cores // --threads)")
+    p.add_argument("--jobs", type=int, help="the same as --workers (its earlier name)")
+    p.add_argument("--threads", type=int, help="Taichi CPU threads per point (default 1; with --serial all cores)")
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                   help="run on this running Dask cluster instead of a local one (dask scheduler / dask worker)")
+    p.add_argument("--serial", action="store_true", help="run the points one by one in this process, no Dask")
+    p.add_argument("--retry-failed", action="store_true", help="on resume, run the failed points again too")
+    p.add_argument("--arch", choices=["cpu", "cuda", "auto"], help="compute backend of every point")
+    p.add_argument("--precision", choices=["f32", "f64"], help="floating-point precision of every point")
+    p.add_argument("--out", type=Path, default=None,
+                   help="sweep folder (default: runs/study_<name> for a study, so a rerun resumes; a new "
+                        "runs/sweep_<timestamp>-<n> for --vary)")
 
     p = sub.add_parser("validate", help="run the validation cases and write report.md",
                        description="Run the validation cases (Bekker closed form, slip and slip-angle sweeps, "
@@ -265,16 +282,40 @@ def cmd_calibrate(args) -> int:
 
 
 def cmd_sweep(args) -> int:
-    from .engine.sweep import HEADLINES, parse_vary, run_sweep
+    from .engine.runner import backend_overrides
+    from .engine.study import load_study, plan_study, run_study
+    from .engine.sweep import parse_vary, run_sweep
 
-    if args.jobs < 1:
-        raise BadInput(f"--jobs {args.jobs}: expected an integer >= 1")
-    res = run_sweep(args.scenario, parse_vary(args.vary), args.out, args.overrides, jobs=args.jobs,
-                    threads=args.threads)
-    print("  ".join(f"{k:>14s}" for k in res["keys"] + list(HEADLINES[:3])))
-    for values, s in zip(res["points"], res["summaries"]):
-        print("  ".join(f"{v!s:>14s}" for v in values) + "  " + "  ".join(f"{s[h]:14.4g}" for h in HEADLINES[:3]))
-    print(f"sweep.csv and sweep_curves.png in {res['dir']}")
+    if args.workers is not None and args.jobs is not None and args.workers != args.jobs:
+        raise BadInput(f"--workers {args.workers} and --jobs {args.jobs}: give one of them (--jobs is --workers)")
+    workers = args.workers if args.workers is not None else args.jobs
+    if workers is not None and workers < 1:
+        raise BadInput(f"--workers {workers}: expected an integer >= 1")
+    if workers is not None and (args.scheduler or args.serial):
+        raise BadInput("--workers sizes the local cluster: not with --scheduler or --serial")
+    if args.scheduler and args.serial:
+        raise BadInput("--scheduler and --serial: give one of them")
+    extra = list(args.overrides) + backend_overrides(args.arch, None, args.precision)
+    how = dict(workers=workers, threads=args.threads, scheduler=args.scheduler, serial=args.serial,
+               retry_failed=args.retry_failed)
+    if args.vary:
+        res = run_sweep(args.target, parse_vary(args.vary), args.out, extra, **how)
+    else:
+        study, path = load_study(args.target)
+        plan = plan_study(study, path, extra)
+        res = run_study(plan, args.out if args.out is not None else Path("runs") / f"study_{plan.name}", **how)
+    names = [n for _, n in res["plan"].keys]
+    width = max([len(r["point"]) for r in res["rows"]] + [5])
+    print(f"{'point':{width}s}  {'status':6s}  " + "  ".join(f"{h:>14s}" for h in ("drawbar_pull_n", "torque_nm",
+                                                                                   "sinkage_m")))
+    for r in res["rows"]:
+        print(f"{r['point']:{width}s}  {r['status']:6s}  " + "  ".join(f"{r[h] or '-':>14s}" for h in (
+            "drawbar_pull_n", "torque_nm", "sinkage_m")))
+    print(f"{len(res['rows'])} points ({', '.join(names)}): results.csv and figures in {res['dir']}")
+    if res["failed"]:
+        print(f"terratire: {len(res['failed'])} points failed: {', '.join(res['failed'][:5])}"
+              f"{' ...' if len(res['failed']) > 5 else ''} (their errors are in results.csv)", file=sys.stderr)
+        return 1
     return 0
 
 
@@ -324,6 +365,12 @@ def cmd_plot(args) -> int:
     from .engine.outputs import RUN_FILES
     from .engine.runner import replot
 
+    if (args.run_dir / "results.csv").is_file() and not (args.run_dir / "summary.json").is_file():
+        from .engine.sweep import plot_study            # a sweep folder: its sweep figures
+
+        for name in plot_study(args.run_dir):
+            print(args.run_dir / name)
+        return 0
     if not args.run_dir.is_dir() or not any((args.run_dir / n).is_file() for n in RUN_FILES + ("fields.npz",)):
         raise BadInput(f"{args.run_dir}: not a run directory (expected summary.json, config.yaml, fields.npz)")
     for name in replot(args.run_dir):          # a damaged or incomplete run: one line, exit 2

@@ -187,10 +187,12 @@ def test_every_subcommand_runs_and_has_help(repo, tmp_path, capsys):
 def test_every_subcommand_has_help_and_sweep_and_validate_report_quick(repo, tmp_path, capsys, monkeypatch):
     """Quick tier of the test above: the help of every command, and sweep and validate with a
     stand-in for the runner (each point validated as a real run would be, sinkage and pull
-    as stated), so that their tables, reports and exit codes are checked without wheel runs."""
+    as stated), so that their tables, reports and exit codes are checked without wheel runs.
+    The sweep runs its points through engine.study (--serial: in this process), whose
+    simulation gets the same stand-in."""
     from pathlib import Path
 
-    from terratire.engine import runner
+    from terratire.engine import runner, study
     from terratire.engine.config import load_scenario
     from terratire.engine.sweep import HEADLINES
     from terratire.engine.validate import bekker_rigid_wheel_sinkage
@@ -198,23 +200,30 @@ def test_every_subcommand_has_help_and_sweep_and_validate_report_quick(repo, tmp
     assert_every_command_has_help_and_info(capsys)
     sinkage_error = [1.05]
 
-    def stand_in(path, overrides, out, **kwargs):
-        sc, _ = load_scenario(path, overrides)
+    def summary_of(sc):
         b, drv = sc.soil.bekker, sc.phases[-1].drivers
         z0 = bekker_rigid_wheel_sinkage(drv.vertical_load_n, 2 * sc.tire.unloaded_radius_m, sc.tire.width_m, b.n,
                                         b.k_c, b.k_phi)
-        summary = {**{h: 0.0 for h in HEADLINES}, "sinkage_m": z0 * sinkage_error[0],
-                   "drawbar_pull_n": 1e3 * drv.slip_ratio}
-        return runner.RunResult(Path(out), sc.kind, summary, {}, [], np.zeros((0, 0)), [])
+        return {**{h: 0.0 for h in HEADLINES}, "sinkage_m": z0 * sinkage_error[0],
+                "drawbar_pull_n": 1e3 * drv.slip_ratio}
+
+    def stand_in(path, overrides, out, **kwargs):
+        sc, _ = load_scenario(path, overrides)
+        return runner.RunResult(Path(out), sc.kind, summary_of(sc), {}, [], np.zeros((0, 0)), [])
+
+    def simulate_point(sc, source, resolved):
+        return runner.Simulated([], np.zeros((0, 0)), {}, summary_of(sc), 0.0, 0.0, 0), {"start_s": 0.0,
+                                                                                        "reused": False}
 
     monkeypatch.setattr(runner, "run_scenario", stand_in)
+    monkeypatch.setattr(study, "simulate_point", simulate_point)
     assert cli(["validate", "--quick", "--cases", "bekker_closed_form", "--out", str(tmp_path / "val")]) == 0
     assert (tmp_path / "val" / "report.md").read_text().count("| pass |") == 2
     sinkage_error[0] = 1.2                                       # 20 % off the closed form: fails
     assert cli(["validate", "--quick", "--cases", "bekker_closed_form", "--out", str(tmp_path / "val2")]) == 1
     assert "**FAIL**" in (tmp_path / "val2" / "report.md").read_text()
     rc = cli(["sweep", str(repo / "configs/scenarios/multipass_rigid.yaml"), "--vary", "drivers.slip_ratio=0,0.2",
-              "--vary", "drivers.vertical_load_n=2000,4000", "--out", str(tmp_path / "sweep")])
+              "--vary", "drivers.vertical_load_n=2000,4000", "--serial", "--out", str(tmp_path / "sweep")])
     assert rc == 0
     table = np.loadtxt(tmp_path / "sweep" / "sweep.csv", delimiter=",", skiprows=1)
     assert table.shape == (4, 2 + 7)
