@@ -373,13 +373,13 @@ def cmd_plot(args) -> int:
         return 0
     if not args.run_dir.is_dir() or not any((args.run_dir / n).is_file() for n in RUN_FILES + ("fields.npz",)):
         raise BadInput(f"{args.run_dir}: not a run directory (expected summary.json, config.yaml, fields.npz)")
-    for name in replot(args.run_dir):          # a damaged or incomplete run: one line, exit 2
-        print(args.run_dir / name)
+    made = [args.run_dir / name for name in replot(args.run_dir)]    # a damaged or incomplete run: exit 2
     if args.vtk:
         from .engine.vtk_export import export_run
 
-        for path in export_run(args.run_dir):
-            print(path)
+        made += export_run(args.run_dir)
+    for path in made:          # printed after the work, so a reader that leaves early (| head -1) stops nothing
+        print(path)
     return 0
 
 

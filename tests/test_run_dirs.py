@@ -61,14 +61,21 @@ def _status(out):
 
 
 def test_default_run_names_carry_the_scenario(tmp_path, monkeypatch, capsys, no_backend):
+    import datetime
+
+    class Frozen(datetime.datetime):            # three runs within one second
+        @classmethod
+        def now(cls, tz=None):
+            return datetime.datetime(2026, 12, 15, 18, 0, 0, tzinfo=tz)
+
+    monkeypatch.setattr(runner, "_dt", types.SimpleNamespace(datetime=Frozen))
     monkeypatch.chdir(tmp_path)
     _stub(monkeypatch, "plate_load", lambda sc, source, quiet: runner.Simulated(
         ["t_s"], np.zeros((1, 1)), {"x": np.zeros(1)}, {}, 1.0, 0.1, 1))
     for _ in range(3):
         assert cli(["run", PLATE, "--set", "figures=false", "--quiet"]) == 0
     names = sorted(p.name for p in (tmp_path / "runs").iterdir())
-    assert len(names) == 3 and all(n.startswith("plate_load_") for n in names)
-    assert sorted(n.rsplit("-", 1)[1] for n in names) == ["1", "2", "3"]
+    assert names == [f"plate_load_20261215-180000-{n}" for n in (1, 2, 3)]
     for n in names:
         rec = _status(tmp_path / "runs" / n)
         assert rec["state"] == "complete" and rec["started"] and rec["ended"] and rec["partial"] is False
