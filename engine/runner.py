@@ -334,10 +334,16 @@ def run_scenario(path, overrides: Optional[List[str]] = None, out: Optional[Path
             run_dir.written += [p.name for p in export_run(run_dir.path)]
     except BaseException as exc:
         state = "interrupted" if isinstance(exc, KeyboardInterrupt) else "failed"
-        kept = {"partial": False} if simulated else keep_partial(run_dir, sc, exc)
         where = "after the simulation, writing its files" if simulated else "during the simulation"
         message = " ".join(str(exc).split()) or type(exc).__name__
-        status.finish(state, message=f"{where}: {message}", **kept)
+        try:                              # never let the record of a failure hide the failure itself
+            kept = {"partial": False} if simulated else keep_partial(run_dir, sc, exc)
+        except Exception as keep_exc:     # e.g. the disk that failed the run is full
+            kept = {"partial": False, "partial_error": f"{type(keep_exc).__name__}: {keep_exc}"}
+        try:
+            status.finish(state, message=f"{where}: {message}", **kept)
+        except Exception:
+            pass
         raise
     status.finish("complete", sim_time_s=res.sim_time_s, partial=False)
     return RunResult(run_dir.path, sc.kind, res.summary, meta, res.columns, res.timeseries, run_dir.written)

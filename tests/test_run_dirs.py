@@ -297,3 +297,23 @@ def test_a_real_run_stopped_by_a_signal_keeps_its_rows(tmp_path, sig, rc):
     with np.load(out / "fields.npz") as f:
         assert np.all(np.isfinite(f["density"]))
     assert not [q.name for q in out.iterdir() if q.name.startswith(".")]
+
+
+def test_a_full_disk_while_keeping_partial_results_still_reports_the_failure(tmp_path, capsys, monkeypatch,
+                                                                             no_backend):
+    import errno
+
+    from terratire.engine import outputs
+
+    monkeypatch.setattr(simulation, "WheelRun", FakeWheelRun)
+    _stub(monkeypatch, "wheel", lambda sc, source, quiet: FakeWheelRun(3).run(RuntimeError("the run diverged")))
+
+    def full(self, name, arrays):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(outputs.RunDirectory, "write_npz", full)
+    out = tmp_path / "run"
+    assert cli(["run", SETTLE, "--out", str(out), "--quiet"]) == 1
+    assert "the run diverged" in capsys.readouterr().err
+    rec = _status(out)
+    assert rec["state"] == "failed" and rec["partial"] is False and "No space left" in rec["partial_error"]
