@@ -33,7 +33,7 @@ def calibrate_tire(spec: TireSpec, loads_n: Sequence[float], deflections_m: Sequ
     tire = Tire(spec)                 # one set of fields: a new Tire per trial would recompile the kernels
     for _ in range(iterations):
         data["element_scale"] = dict(scale)
-        tire.set_spec(TireSpec.model_validate(data))
+        tire.set_spec(_fitted_spec(data, history))
         model = np.array([static_load(tire, f)["deflection_m"] for f in loads])
         ratio = float(np.exp(np.mean(np.log(model / meas))))
         history.append({"rim_scale": scale["rim"], "deflections_m": model.tolist(), "ratio": ratio})
@@ -48,7 +48,23 @@ def calibrate_tire(spec: TireSpec, loads_n: Sequence[float], deflections_m: Sequ
         "relative_error": (np.array(history[-1]["deflections_m"]) / meas - 1.0).tolist(),
         "iterations": len(history),
     }
-    return {"spec": TireSpec.model_validate(data), "history": history}
+    return {"spec": _fitted_spec(data, history), "history": history}
+
+
+def _fitted_spec(data: Dict, history) -> TireSpec:
+    """The tire with the fit's element scales; a fit driven out of the plausible range (by
+    points no tire of this build can reach) is a one-line ConfigError, not a traceback."""
+    from pydantic import ValidationError
+
+    from .config import ConfigError, _format_validation
+
+    try:
+        return TireSpec.model_validate(data)
+    except ValidationError as exc:
+        tried = ", ".join(f"{h['rim_scale']:.4g}" for h in history) or "none"
+        raise ConfigError(_format_validation(exc, data.get("name", "<tire>")) + f" (the fit of the rim scale "
+                          f"left its range after trying {tried}: the measured points are beyond what this tire's "
+                          f"elements can reach; check their units, N and m)") from None
 
 
 def write_tire_file(path, spec: TireSpec, source=None) -> None:

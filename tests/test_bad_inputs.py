@@ -513,3 +513,14 @@ def test_atomic_writes_follow_the_umask(tmp_path, umask_022):
     rd.write_text("private.txt", "x")
     modes = {p.name: stat.S_IMODE(p.stat().st_mode) for p in rd.path.iterdir()}
     assert modes == {"a.txt": 0o644, "b.json": 0o644, "c.npz": 0o644, "private.txt": 0o600}
+
+
+@pytest.mark.slow
+def test_a_calibration_driven_out_of_range_is_one_line(tmp_path, capsys):
+    """Points no tire of this build reaches (0.1 um at 4 kN) drive the rim scale out of its range:
+    one line naming the scales tried, exit 2, no file written (it was a pydantic traceback)."""
+    out = tmp_path / "cal.yaml"
+    assert cli(["calibrate", LTX, "--points", "4000:0.0000001", "--out", str(out), "--threads", "1"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "element_scale.rim" in err[0] and "left its range after trying 0.0124" in err[0]
+    assert not out.exists()
