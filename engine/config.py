@@ -653,12 +653,16 @@ class WheelScenario(Strict):
     def _phase_drivers(cls, data):
         """Each phase's drivers default to the scenario-level ``drivers`` block."""
         if isinstance(data, dict) and isinstance(data.get("phases"), list):
-            base = data.pop("drivers", None) or {}
+            base = data.get("drivers") or {}
+            if not isinstance(base, dict):
+                raise ValueError(f"drivers: expected a mapping of driver keys, the defaults of every phase "
+                                 f"(got {base!r})")
+            data = {k: v for k, v in data.items() if k != "drivers"}
             phases = []
             for ph in data["phases"]:
-                if isinstance(ph, dict):
+                if isinstance(ph, dict) and isinstance(ph.get("drivers") or {}, dict):
                     ph = {**ph, "drivers": {**base, **(ph.get("drivers") or {})}}
-                phases.append(ph)
+                phases.append(ph)       # anything else is reported by the Phase model, key by key
             data = {**data, "phases": phases}
         return data
 
@@ -754,6 +758,8 @@ def _format_validation(exc: ValidationError, source: Path) -> str:
     err = exc.errors()[0]
     key = ".".join(str(p) for p in err["loc"]) or "(top level)"
     msg = err["msg"]
+    if msg.startswith("Value error, "):          # a model's own check: its message names its keys
+        msg = msg[len("Value error, "):]
     if err["type"] == "extra_forbidden":
         msg = "unknown key (misspelled?)"
     elif err["type"] == "missing":

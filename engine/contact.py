@@ -107,13 +107,15 @@ class SoilContact(backend.StateBlock):
         self.acc_force = ti.Vector.field(3, float, n_alloc)
         self.acc_steps = ti.field(ti.i32, ())
         self.acc_pressure_max = ti.field(float, ())
+        self.normal_work = vec2()                        # J per node since the last record
+        self.normal_work_total = ti.Vector.field(2, float, ())
         self.n_alloc = n_alloc
         self._rut = None          # (nx, ny) output of bekker_rut, made on first use
 
     def reset_nodes(self) -> None:
         """Forget node contact state (a new placement); the soil's memory stays."""
         for f in (self.shear_disp, self.tau, self.acc_xy, self.acc_dir, self.pressure, self.acc_weight,
-                  self.acc_force):
+                  self.acc_force, self.normal_work):
             f.fill(0.0)
         self.acc_steps[None] = 0
         self.acc_pressure_max[None] = 0.0

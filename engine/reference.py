@@ -124,6 +124,34 @@ def bekker_rut(z_u, k, n, k0, a_u, plastic=False):
     return z_u - np.minimum(z_u, wong_rebound(z_u, k, n, k0, a_u, plastic))
 
 
+def bekker_work(z_u, k, n):
+    """Work per unit area (J/m^2) of Bekker's pressure on a column sunk from 0 to z_u on the
+    virgin branch: k z_u^(n+1) / (n + 1)."""
+    z_u = np.maximum(_f(z_u), 0.0)
+    return k * _pow(z_u, n + 1.0) / (n + 1.0)
+
+
+def wong_elastic_energy(z_u, k, n, k0, a_u, plastic=False):
+    """Energy per unit area (J/m^2) a column unloaded from z_u returns along Wong's line up
+    to the surface: 0.5 p_u r for a rebound r = p_u / k_u <= z_u, and the trapezoid
+    0.5 (p_u + p_u - k_u z_u) z_u when the line still bears at the surface; 0 on a vertical line."""
+    z_u = np.maximum(_f(z_u), 0.0)
+    k_u = wong_unloading_modulus(z_u, k0, a_u)
+    elastic = (k_u > 0.0) & ~np.asarray(plastic, dtype=bool)
+    p_u = bekker_pressure(z_u, k, n)
+    r = wong_rebound(z_u, k, n, k0, a_u, plastic)
+    full = 0.5 * p_u * r
+    capped = 0.5 * (2.0 * p_u - k_u * z_u) * z_u
+    return np.where(elastic, np.where(r <= z_u, full, capped), 0.0)
+
+
+def displaced_depth(z_u, settlement, k, n, k0, a_u, plastic=False):
+    """One soil (MODEL 5c): the depth of soil displaced out of a column, max(0, r_b - s_c),
+    with r_b the Bekker rut after Wong's rebound from z_u and s_c the grid's plastic
+    settlement of the column (m)."""
+    return np.maximum(0.0, bekker_rut(z_u, k, n, k0, a_u, plastic) - _f(settlement))
+
+
 def grahn_modulus(k, rate, v_ref, a):
     """Grahn's rate-dependent modulus: k (dz/dt / v_ref)^a above the reference penetration
     speed v_ref (m/s), k below it (Bekker; MODEL section 3, ``grahn``)."""

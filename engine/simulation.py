@@ -16,17 +16,18 @@ from __future__ import annotations
 import math
 import time
 from pathlib import Path
-from typing import Dict, List, Optional, Union
+from typing import Dict, List, Optional, Tuple, Union
 
 import numpy as np
 import taichi as ti
 
 from . import backend, reference
 from .config import ConfigError, GroundContact, TireSpec, WheelScenario, load_scenario, precompression_source
-from .contact import LAWS, SoilContact, node_contact_geometry
+from .contact import LAWS, SoilContact, contact_parameters, node_contact_geometry
 from .drivers import apply_drivers, drive_frame, heading_frame, rolling_radius, spin_speed
 from .outputs import Recorder
 from .progress import Progress
+from .soil_balance import contact_work_rates, soil_balance
 from .terrain import Terrain
 from .tire import Tire, refuse_dt_above_limit, stable_time_step
 from ..kernels import diagnostics as kd
@@ -89,11 +90,20 @@ class WheelRun:
         if sc.stress.footprints:                  # the largest node footprint: arc along, strip across
             area, arc, _ = node_contact_geometry(sc.tire, n_nodes)
             footprint = (float(arc.max()), float(np.max(area / np.maximum(arc, 1e-12))))
+        # one soil: a Bekker contact's rut the compaction does not explain is displaced into
+        # berms across the heading (kernels.soil_flow); the penalty contact presses into the grid
+        self.one_soil = sc.coupling.terrain and sc.coupling.surface == "one_soil"
+        bekker = LAWS[sc.contact.normal_law] != LAWS["penalty"]
+        flow = None
+        if self.one_soil and bekker:
+            heading = heading_frame(sc.phases[0].drivers)[:, 0]
+            flow = (1 if abs(heading[0]) >= abs(heading[1]) else 0, sc.coupling.berm_width_m, 0.5 * sc.tire.width_m)
         self.terrain = Terrain(sc.terrain, sc.soil, sc.stress, max_loads=max(8192, n_nodes), expected_loads=n_nodes,
-                               footprint_m=footprint)
-        feedback = sc.coupling.terrain and sc.coupling.terrain_feedback
-        self.contact = SoilContact(sc.tire, n_nodes, sc.soil, sc.contact, sc.terrain,
-                                   surface=self.terrain.surface if feedback else None)
+                               footprint_m=footprint, soil_flow=flow)
+        surface = None                                   # separate: the contact's own flat surface
+        if self.one_soil:
+            surface = self.terrain.berm if bekker else self.terrain.surface
+        self.contact = SoilContact(sc.tire, n_nodes, sc.soil, sc.contact, sc.terrain, surface=surface)
         self.tire.attach_soil(self.contact)
         if sc.terrain_state:
             self.load_state(Path(sc.terrain_state), source)
@@ -126,12 +136,11 @@ class WheelRun:
             self.contact.lowest.from_numpy(arrays["bekker_lowest"].astype(self.info.real_np))
 
     def rut_map(self) -> np.ndarray:
-        """(nx, ny) rut depth now (m, positive down): the Bekker memory after Wong's
-        rebound, below the compacted surface when terrain feedback is on."""
-        rut = self.contact.bekker_rut()
-        if self.sc.coupling.terrain and self.sc.coupling.terrain_feedback:
-            rut = rut - self.terrain.surface.to_numpy().astype(np.float64)
-        return rut
+        """(nx, ny) rut depth now (m, positive down; a berm is negative): one soil, the
+        grid's surface; separate, the Bekker memory after Wong's rebound."""
+        if self.one_soil:
+            return -self.terrain.surface.to_numpy().astype(np.float64)
+        return self.contact.bekker_rut()
 
     def _track_columns(self, x_from: float, x_to: float) -> np.ndarray:
         """Mask of the columns whose centres lie in [x_from, x_to] and under the tread."""
@@ -153,7 +162,7 @@ class WheelRun:
         v = (drv.forward_speed_m_s, 0.0, 0.0)
         omega = spin_speed(drv, self.sc.tire) * q[:, 1]
         height = self.r_contact + self.sc.start_clearance_m
-        if self.contact.law != LAWS["penalty"] or self.sc.coupling.terrain_feedback:
+        if self.contact.law != LAWS["penalty"] or self.one_soil:
             under = self._track_columns(self.sc.start_x_m - self.terrain.dx, self.sc.start_x_m + self.terrain.dx)
             if under.any():
                 height -= float(np.min(self.rut_map()[under]))    # the highest soil point under the axle
@@ -182,6 +191,7 @@ class WheelRun:
             if sc.coupling.terrain:
                 self._timed("stress", tr.compute_stress)
                 self._timed("compaction", tr.compact, st["terrain_dt"])
+                self._timed("compaction", tr.displace, self.contact)
         self.t += st["terrain_dt"]
         if self._heading_of is not drv:
             self.heading[None] = heading_frame(drv).tolist()
@@ -189,7 +199,8 @@ class WheelRun:
         self._timed("diagnostics", kd.kernel_record_wheel, self.recorder.row, self.t, pass_index,
                     rolling_radius(drv, sc.tire), sc.tire.unloaded_radius_m + 0.1, 0.5 * sc.tire.width_m,
                     self.heading, self.tire.rigid, self.tire, self.contact, self.contact.law, tr,
-                    tr.totals if sc.coupling.terrain else self.zero_totals, self.surface_work, self.recorder.buffer)
+                    tr.totals if sc.coupling.terrain else self.zero_totals, self.one_soil, self.surface_work,
+                    self.recorder.buffer)
         self.recorder.advance()
 
     def check_finite(self) -> None:
@@ -244,34 +255,50 @@ class WheelRun:
         return {"timeseries": table, "pass_ends": pass_ends, "sim_time_s": self.t, "wall_time_s": wall,
                 "first_interval": (first_interval_s, self.steps["terrain_dt"]), "stage_s": dict(self.stage_s)}
 
-    def steady_track_rut(self) -> Optional[float]:
-        """Mean rut over the track the axle crossed in this pass's steady window (m).
-
-        Taken from the soil's state at the end of the pass, over the columns under the
-        tread between the axle's position at the window's start and one column behind
-        the rearmost node still in contact (the soil there has been left by the whole
-        contact patch, rebound included). The time
-        series' rut, a fixed distance behind the axle, reads the start of the track
-        early in a pass, where the wheel settled and spun up: that is no steady rut.
-        None when the window's track is shorter than one column.
-        """
+    def steady_track(self) -> Optional[Tuple[float, float]]:
+        """(x_from, x_to): the track the axle crossed in this pass's steady window, as the soil
+        has it now: from the axle's position at the window's start to one column behind the
+        rearmost node still in contact (the soil there has been left by the whole contact
+        patch, rebound included). None without rows in the window."""
         window = self.sc.steady_window_s or 0.5 * self.sc.phases[-1].duration_s
-        table = self.recorder.table()
-        c = {name: i for i, name in enumerate(WHEEL_COLUMNS)}
-        rows = table[(table[:, c["t_s"]] > self.t - window - 1e-12) & (table[:, c["t_s"]] <= self.t + 1e-12)]
+        rows = steady_rows(self.recorder.table(), self.t, window)
         if len(rows) == 0:
             return None
+        c = {name: i for i, name in enumerate(WHEEL_COLUMNS)}
         x_from = float(rows[0, c["x_m"]])
         n = self.tire.n_nodes
         in_contact = self.contact.pressure.to_numpy()[:n] > 0.0
         x_to = float(rows[-1, c["x_m"]])
         if in_contact.any():
             x_to = float(self.tire.pos.to_numpy()[:n, 0][in_contact].min())
-        x_to -= self.terrain.dx
-        mask = self._track_columns(x_from, x_to)
+        return x_from, x_to - self.terrain.dx
+
+    def steady_track_rut(self) -> Optional[float]:
+        """Mean rut over the steady track (:meth:`steady_track`) under the tread (m).
+
+        The time series' rut, a fixed distance behind the axle, reads the start of the
+        track early in a pass, where the wheel settled and spun up: that is no steady rut.
+        None when the window's track is shorter than one column.
+        """
+        track = self.steady_track()
+        if track is None:
+            return None
+        mask = self._track_columns(*track)
         if not mask.any():
             return None
         return float(np.mean(self.rut_map()[mask]))
+
+    def soil_balance(self, fields: Optional[Dict[str, np.ndarray]] = None) -> Dict[str, float]:
+        """Volume and energy balance over the steady track (engine.soil_balance); {} without
+        a terrain grid, a Bekker contact or a steady track."""
+        track = self.steady_track()
+        if not self.sc.coupling.terrain or self.contact.law == LAWS["penalty"] or track is None:
+            return {}
+        law = contact_parameters(self.sc.soil, self.sc.contact, self.sc.tire, self.sc.terrain)
+        window = self.sc.steady_window_s or 0.5 * self.sc.phases[-1].duration_s
+        rates = contact_work_rates(steady_rows(self.recorder.table(), self.t, window), WHEEL_COLUMNS)
+        return soil_balance(fields if fields is not None else self.fields(), law, *track,
+                            contact_surface="berm" if self.one_soil else "flat", rates=rates)
 
     # ------------------------------------------------------------------ results
     def fields(self) -> Dict[str, np.ndarray]:
@@ -282,8 +309,7 @@ class WheelRun:
             out.update(self.terrain.state_arrays())
         out["bekker_lowest"] = self.contact.lowest.to_numpy().astype(np.float64)
         out["bekker_rut"] = self.contact.bekker_rut()
-        surface = out.get("surface_height", np.zeros(self.terrain.shape[:2]))
-        out["rut_depth"] = out["bekker_rut"] - (surface if self.sc.coupling.terrain_feedback else 0.0)
+        out["rut_depth"] = self.rut_map()
         return out
 
     # ------------------------------------------------------------------ reuse (engine.study)
@@ -313,6 +339,7 @@ class WheelRun:
         tire.place(height=sc.tire.unloaded_radius_m + 0.01)
         # the contact: node state, and the Bekker memory and surface of an untouched grid
         contact.reset_nodes()
+        contact.normal_work_total.fill(0.0)
         contact.lowest.fill(0.0)
         contact.own_surface.fill(0.0)
         self.terrain.reset()
@@ -344,10 +371,16 @@ class WheelRun:
         return self
 
 
+def steady_rows(table: np.ndarray, t_end: float, window_s: float) -> np.ndarray:
+    """The rows of a wheel time series in the steady window (t_end - window, t_end]."""
+    t = table[:, WHEEL_COLUMNS.index("t_s")]
+    return table[(t > t_end - window_s - 1e-12) & (t <= t_end + 1e-12)]
+
+
 def steady_means(table: np.ndarray, t_end: float, window_s: float) -> Dict[str, float]:
     """Means of the wheel columns over [t_end - window, t_end]."""
     c = {name: i for i, name in enumerate(WHEEL_COLUMNS)}
-    rows = table[(table[:, c["t_s"]] > t_end - window_s - 1e-12) & (table[:, c["t_s"]] <= t_end + 1e-12)]
+    rows = steady_rows(table, t_end, window_s)
     if len(rows) == 0:
         return {}
     m = rows.mean(axis=0)
@@ -383,7 +416,7 @@ def run_wheel(sc: WheelScenario, source: str = "<scenario>", quiet: bool = True,
         passes.append(rec)
     summary = {"scenario": "wheel", "tire": sc.tire.name, "soil": sc.soil.name,
                "normal_law": sc.contact.normal_law, "terrain": sc.coupling.terrain,
-               "terrain_feedback": sc.coupling.terrain_feedback,
+               "surface": sc.coupling.surface,
                "tire_dt_s": sim.steps["dt"], "tire_dt_limit_s": sim.steps["limit"],
                "terrain_dt_s": sim.steps["terrain_dt"], "substeps_per_update": sim.steps["n_sub"],
                **{k: v for k, v in passes[-1].items() if k != "pass"}, "passes": passes,
@@ -393,7 +426,13 @@ def run_wheel(sc: WheelScenario, source: str = "<scenario>", quiet: bool = True,
                                   f"{rolling_radius(sc.phases[-1].drivers, sc.tire):.4f} m"}
     if not math.isfinite(summary.get("sinkage_m", 0.0)) or not math.isfinite(summary.get("fz_n", 0.0)):
         raise RuntimeError("the run diverged (non-finite sinkage or force); reduce tire_dt_s")
-    return {"timeseries": res["timeseries"], "fields": sim.fields(), "snapshots": sim.snapshots,
+    fields = sim.fields()
+    balance = sim.soil_balance(fields)
+    if balance:
+        summary["soil_balance"] = balance
+    if sim.terrain.displaces:
+        summary["soil_flow_m3"] = sim.terrain.flow_host()
+    return {"timeseries": res["timeseries"], "fields": fields, "snapshots": sim.snapshots,
             "summary": summary, "sim_time_s": res["sim_time_s"], "wall_time_s": res["wall_time_s"],
             "first_interval": res["first_interval"],
             "n_steps": int(round(res["sim_time_s"] / sim.steps["dt"])), "sim": sim}

@@ -29,6 +29,7 @@ from .config import Soil, StressOptions, TerrainGrid, layer_of_depths, precompre
 from .stress_fft import FFTStress, fft_sizes
 from .stress_api import subsoil_stress, subsoil_stress_map  # noqa: F401 - the public API, re-exported
 from ..kernels import compaction as kc
+from ..kernels import soil_flow as sf
 from ..kernels import subsoil_stress as ks
 from ..kernels import terrain_update as ku
 
@@ -75,7 +76,12 @@ class Terrain(backend.StateBlock):
         sigma_peak: largest compressive stress seen.
         energy, energy_plastic: accumulated deformation work J per cell.
         power: W per cell over the last update.
-        surface: (nx, ny) column surface height m.
+        surface: (nx, ny) column surface height m: base + cell heights + surface_offset.
+        displaced, berm: (nx, ny) soil moved out of / onto each column, m (one soil,
+            kernels.soil_flow); displacement_work: (nx, ny) J, the work of moving it;
+            surface_offset = berm - displaced; berm_from: (nx, ny) vec2 i32, the first
+            berm column on each side of a rut column (or UNSET);
+            flow: 0-d vec3, volumes displaced, in berms and off the grid, m^3.
         loads: ``load_xy`` (K,) vec2 m, ``load_force`` (K,) vec3 N on the soil,
             ``load_count`` 0-d; fill with :meth:`set_loads` or from a kernel.
         totals: 0-d vec4 (energy of last update, energy total, plastic total, power).
@@ -84,7 +90,12 @@ class Terrain(backend.StateBlock):
 
     def __init__(self, grid: TerrainGrid, soil: Soil, stress: StressOptions = StressOptions(),
                  max_loads: int = 8192, expected_loads: int = None,
-                 footprint_m: Optional[Tuple[float, float]] = None):
+                 footprint_m: Optional[Tuple[float, float]] = None,
+                 soil_flow: Optional[Tuple[int, float, float]] = None):
+        """``soil_flow`` (one soil with a Bekker contact): (lateral axis 0 or 1, berm width m,
+        half the tread's width m): the rut the compaction does not explain is displaced into
+        berms across that axis, outside the tread (kernels.soil_flow); None: the surface
+        follows the compaction alone."""
         self.info = backend.ensure()
         self.generation = self.info.generation
         self.grid, self.soil, self.stress = grid, soil, stress
@@ -131,6 +142,17 @@ class Terrain(backend.StateBlock):
         self.energy, self.energy_plastic, self.power, self.depth = f3(), f3(), f3(), f3()
         self.surface = ti.field(float, (nx, ny))
         self.surface_change = ti.field(float, (nx, ny))    # over the last update, m (up +)
+        # one soil (kernels.soil_flow): soil displaced out of each column and deposited on it
+        self.displaces = soil_flow is not None
+        self.berm_axis = int(soil_flow[0]) if soil_flow is not None else 1
+        width = float(soil_flow[1]) if soil_flow is not None else self.dx
+        self.berm_columns = max(1, int(round(width / self.dx)))
+        self.berm_clearance = float(soil_flow[2]) if soil_flow is not None else 0.0
+        self.displaced, self.berm = ti.field(float, (nx, ny)), ti.field(float, (nx, ny))
+        self.displacement_work = ti.field(float, (nx, ny))      # J per column
+        self.surface_offset = ti.field(float, (nx, ny))    # berm - displaced: surface above the cells
+        self.berm_from = ti.Vector.field(2, ti.i32, (nx, ny))
+        self.flow = ti.Vector.field(3, float, ())          # displaced, berm, off-grid volume, m^3
         per_k = lambda: ti.field(float, nz)  # noqa: E731
         self.rho_ks, self.c_index, self.cs_index = per_k(), per_k(), per_k()
         self.sigma_k, self.sigma_s, self.tau = per_k(), per_k(), per_k()
@@ -219,7 +241,11 @@ class Terrain(backend.StateBlock):
         self.totals[None] = [0.0, 0.0, 0.0, 0.0]
         self.region.fill(0)
         self.surface_change.fill(0.0)
-        kc.kernel_reset_depths(self.mass, self.rho, self.depth, self.surface, self.base_z)
+        for f in (self.displaced, self.berm, self.surface_offset, self.displacement_work):
+            f.fill(0.0)
+        self.berm_from.fill(sf.UNSET)
+        self.flow[None] = [0.0, 0.0, 0.0]
+        kc.kernel_reset_depths(self.mass, self.rho, self.surface_offset, self.depth, self.surface, self.base_z)
 
     def update_yield(self) -> None:
         """Recompute the cached yield stress of every cell (where its law's loading line reaches
@@ -304,14 +330,28 @@ class Terrain(backend.StateBlock):
         if self.fft is not None:
             self.take_contact_loads(contact, n_nodes, cap)
             self.update(dt)
+            self.displace(contact)
             return
         self._set_decay(dt)
         ku.kernel_terrain_update(self, contact, int(n_nodes), bool(cap), float(dt))
 
+    def displace(self, contact) -> None:
+        """One soil: bring the columns in reach to their displaced soil and berms
+        (kernels.soil_flow; nothing without ``soil_flow``). Part of
+        :meth:`update_from_contact`; separate for the staged profile and the FFT path."""
+        if self.displaces:
+            ku.kernel_terrain_displace(self, contact)
+
+    def flow_host(self) -> Dict[str, float]:
+        """Soil volumes moved so far (m^3): displaced out of ruts, in berms, off the grid."""
+        f = self.flow.to_numpy().astype(np.float64)
+        return {"displaced_m3": f[0], "berm_m3": f[1], "off_grid_m3": f[2]}
+
     def state_arrays(self) -> Dict[str, np.ndarray]:
         """The history a later run needs besides ``fields()`` (see :meth:`load_state`)."""
         return {"rho_plastic": self.rho_p.to_numpy().astype(np.float64),
-                "sigma_prev": self.sigma_prev.to_numpy().astype(np.float64)}
+                "sigma_prev": self.sigma_prev.to_numpy().astype(np.float64),
+                "berm_from": self.berm_from.to_numpy()}
 
     def load_state(self, arrays: Dict[str, np.ndarray]) -> None:
         """Continue from the soil of an earlier run: density, plastic density, stress history,
@@ -325,10 +365,19 @@ class Terrain(backend.StateBlock):
         if "rho_plastic" not in arrays:
             self.rho_p.copy_from(self.rho)
         self.update_yield()
+        for fld, key in ((self.displaced, "displaced"), (self.berm, "berm"),
+                         (self.displacement_work, "displacement_work")):
+            if key in arrays:
+                fld.from_numpy(np.asarray(arrays[key], dtype=real))
+        if "berm_from" in arrays:
+            self.berm_from.from_numpy(np.asarray(arrays["berm_from"], dtype=np.int32))
+        self.surface_offset.from_numpy((self.berm.to_numpy() - self.displaced.to_numpy()).astype(real))
+        flow = [float(np.sum(arrays.get(k, 0.0)) * self.cell_area) for k in ("displaced", "berm")]
+        self.flow[None] = [flow[0], flow[1], max(0.0, flow[0] - flow[1])]
         energy = np.asarray(arrays.get("energy", 0.0)).sum()
         plastic = np.asarray(arrays.get("energy_plastic", 0.0)).sum()
         self.totals[None] = [0.0, float(energy), float(plastic), 0.0]
-        kc.kernel_reset_depths(self.mass, self.rho, self.depth, self.surface, self.base_z)
+        kc.kernel_reset_depths(self.mass, self.rho, self.surface_offset, self.depth, self.surface, self.base_z)
 
     # ------------------------------------------------------------------ host views
     def column_centres(self) -> Tuple[np.ndarray, np.ndarray]:
@@ -353,6 +402,9 @@ class Terrain(backend.StateBlock):
             "energy_recoverable": energy - plastic,
             "power": self.power.to_numpy().astype(np.float64),
             "surface_height": self.surface.to_numpy().astype(np.float64),
+            "displaced": self.displaced.to_numpy().astype(np.float64),
+            "berm": self.berm.to_numpy().astype(np.float64),
+            "displacement_work": self.displacement_work.to_numpy().astype(np.float64),
             "cell_depth": self.depth.to_numpy().astype(np.float64),
             "mass_per_area": self.mass.to_numpy().astype(np.float64),
             "precompression_stress": np.array([precompression_stress(self.soil.layers[n])

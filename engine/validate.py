@@ -197,6 +197,50 @@ class Validation:
                    "neighbouring columns whose surfaces carry no load, so the cells store less than the loads' "
                    "work at their own points, never more", unit="-")
 
+    def case_one_soil(self) -> None:
+        """The reference case, shortened: the rut of the grid is the contact's, the soil that
+        left the ruts is in the berms, the parts of the energy add up to the contact's work,
+        and the berms leave the contact itself alone (one soil against separate)."""
+        base = ["phases.1.duration_s=2.0", "steady_window_s=1.0", "snapshot_times_s=[]", "vtk=false"]
+        one = self.run("rolling_ltx.yaml", "one_soil", base)
+        separate = self.run("rolling_ltx.yaml", "separate", base + ["coupling.surface=separate"])
+        bal = one["soil_balance"]
+        with np.load(self.out / "one_soil" / "fields.npz") as f:
+            origin, spacing = f["grid_origin"], f["grid_spacing"]
+            xc = origin[0] + (np.arange(f["rut_depth"].shape[0]) + 0.5) * spacing[0]
+            yc = origin[1] + (np.arange(f["rut_depth"].shape[1]) + 0.5) * spacing[1]
+            strip = (xc >= bal["x_range_m"][0]) & (xc <= bal["x_range_m"][1])
+            centre = int(np.argmin(np.abs(yc)))
+            rut = float(np.mean(f["rut_depth"][strip, centre]))
+            contact = float(np.mean(f["bekker_rut"][strip, centre]))
+        self.check("One soil", "grid rut / contact's sinkage - rebound, track centre", rut / contact,
+                   "1 +- 0.1", abs(rut / contact - 1.0) <= 0.1, "10 %",
+                   "the grid's surface is the rut: its compaction plus the soil displaced into berms", unit="-")
+        self.check("One soil", "surface drop - (compaction + displaced - berm), relative", bal["surface_closure"],
+                   "0 +- 1e-3", abs(bal["surface_closure"]) <= 1e-3, "0.1 %",
+                   "mass: the surface the kernels keep step by step against the parts stored apart", unit="-")
+        self.check("One soil", "(grid + displacement + rebound) / contact normal work - 1", bal["closure"],
+                   "0 +- 0.02", abs(bal["closure"]) <= 0.02, "2 %",
+                   "each part on its own: sigma dh of the cells, p dV of the displaced soil, the work the nodes "
+                   "get back on unloading; the total from the nodes' own power", unit="-")
+        dp = one["drawbar_pull_n"] / separate["drawbar_pull_n"] - 1.0
+        self.check("One soil", "drawbar pull, one soil / separate - 1", dp, "0 +- 0.01", abs(dp) <= 0.01, "1 %",
+                   "a single pass: the berms lie beside the tread, the contact law is the same", unit="-")
+
+    def case_plate(self) -> None:
+        """The soil file is one soil: the grid's own plate test follows the file's Bekker
+        curve (terratire calibrate soil) at two plate sizes over 30-150 kPa."""
+        from .config import load_soil
+        from .soil_calibration import plate_table
+
+        soil = load_soil("sandy_loam_11")
+        rows = plate_table(soil)
+        worst = max(rows, key=lambda r: abs(r["error"]))
+        self.check("Plate consistency", "largest |grid / Bekker sinkage - 1|, sandy loam 11 %, 0.1 and 0.2 m, "
+                   "30-150 kPa", abs(worst["error"]), "<= 0.05", abs(worst["error"]) <= 0.05, "5 %",
+                   f"worst at {worst['plate_size_m']:g} m, {worst['pressure_pa'] / 1e3:g} kPa: the Larson line's "
+                   "shape cannot follow Bekker's n = 0.9 curve at both sizes", unit="-")
+
     # ------------------------------------------------------------------ figures, report
     def figure_slip(self, t, loads, slips) -> str:
         import matplotlib.pyplot as plt
@@ -258,7 +302,7 @@ class Validation:
         return rec
 
 
-CASES = ("bekker_closed_form", "ltx_slip", "lateral", "rigid_rows", "multipass", "energy")
+CASES = ("bekker_closed_form", "ltx_slip", "lateral", "rigid_rows", "multipass", "energy", "one_soil", "plate")
 
 
 def run_validation(out: Path, quick: bool = False, cases=CASES, threads: Optional[int] = None) -> Dict:

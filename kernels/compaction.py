@@ -124,8 +124,8 @@ def func_compact(
     kappa2_in: ti.template(), p_per_sigma_in: ti.template(),
     # Grid:
     cell_area: float, base_z: float, dt: float,
-    # Cell state in:
-    sigma_in: ti.template(), mass_in: ti.template(), region_in: ti.template(),
+    # Cell state in (offset_in: the column's surface above its cells, berm - displaced soil, m):
+    sigma_in: ti.template(), mass_in: ti.template(), region_in: ti.template(), offset_in: ti.template(),
     # Cell state in/out:
     rho_io: ti.template(), rho_p_io: ti.template(), yield_io: ti.template(), sigma_prev_io: ti.template(),
     sigma_peak_io: ti.template(), energy_io: ti.template(), energy_plastic_io: ti.template(),
@@ -229,8 +229,8 @@ def func_compact(
             h = m / rho_new
             depth_out[i, j, k] = col_height + 0.5 * h            # from the top, fixed below
             col_height += h
-        surface_change_out[i, j] = base_z + col_height - surface_out[i, j]
-        surface_out[i, j] = base_z + col_height
+        surface_change_out[i, j] = base_z + col_height + offset_in[i, j] - surface_out[i, j]
+        surface_out[i, j] = base_z + col_height + offset_in[i, j]
         totals_out[None] += ti.Vector([step_e, step_e, step_p, step_e * inv_dt])
 
 
@@ -255,9 +255,10 @@ def kernel_update_yield(rho_ks_in: ti.template(), c_index_in: ti.template(), sig
 
 
 @ti.kernel
-def kernel_reset_depths(mass_in: ti.template(), rho_in: ti.template(), depth_out: ti.template(),
-                        surface_out: ti.template(), base_z: float):
-    """Depths of cell centres and column surfaces from the current densities."""
+def kernel_reset_depths(mass_in: ti.template(), rho_in: ti.template(), offset_in: ti.template(),
+                        depth_out: ti.template(), surface_out: ti.template(), base_z: float):
+    """Depths of cell centres and column surfaces from the current densities (and the soil
+    moved onto or off each column, ``offset_in``, m)."""
     nz = rho_in.shape[2]
     for i, j in surface_out:
         col = 0.0
@@ -265,4 +266,4 @@ def kernel_reset_depths(mass_in: ti.template(), rho_in: ti.template(), depth_out
             h = mass_in[i, j, k] / rho_in[i, j, k]
             depth_out[i, j, k] = col + 0.5 * h
             col += h
-        surface_out[i, j] = base_z + col
+        surface_out[i, j] = base_z + col + offset_in[i, j]

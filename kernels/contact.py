@@ -16,6 +16,8 @@
                    +1 / -1 for a left / right sidewall node (0 otherwise)
     shear_disp     (N) vec2 Janosi shear displacement (circumferential, lateral), m
     pressure, tau (N)                outputs of the last sub-step
+    normal_work    (N) vec2 work of the node's normal stress on the soil since the last
+                   record (done, returned), J; normal_work_total (0-d) vec2 their sums
     acc_force, acc_xy, acc_dir, acc_weight (N), acc_steps (0-d), acc_pressure_max (0-d)
                    reactions on the soil accumulated since the last terrain update
                    (acc_dir: the weighted horizontal part of the node's e_c)
@@ -368,6 +370,14 @@ def func_soil_force(n: ti.i32, p, v, q, Ec, Ey, Er, dt, soil: ti.template(), law
                                      prm.gamma, prm.cohesion, prm.n_phi)
             if f_doze != 0.0:
                 f += f_doze * Ey
+        # the work of the normal stress on the soil, whose surface moves with the node (Bekker's
+        # and the penalty law's assumption): done while the node presses in, returned while
+        # it rises along the unloading line (kernels.diagnostics sums it per interval)
+        power = sigma * area * Er.dot(v)
+        if power > 0.0:
+            soil.normal_work[n][0] += power * dt
+        else:
+            soil.normal_work[n][1] -= power * dt
         # the reaction loads the soil at the node's surface point
         soil.acc_force[n] += -f
         w = ti.abs(f[2]) + 1e-30

@@ -42,6 +42,7 @@ WHEEL_COLUMNS = [
     "fx_n", "fy_n", "fz_n", "mx_nm", "my_nm", "mz_nm",
     "sinkage_left_m", "sinkage_right_m", "sinkage_belt_m", "rut_depth_m",
     "soil_energy_j", "soil_power_w", "surface_work_j", "contact_nodes", "max_pressure_pa",
+    "contact_work_j", "contact_returned_j",
 ]
 
 
@@ -54,11 +55,12 @@ def func_slip_ratio(omega, r_e, vx):
 
 
 @ti.func
-def func_bekker_rut(lowest, prm_k, prm_n, prm_k0, prm_au, plastic, law: ti.template()):
-    """Rut depth a Bekker column keeps after Wong's elastic rebound (0 for the penalty law)."""
+def func_bekker_rut(surface, lowest, prm_k, prm_n, prm_k0, prm_au, plastic, law: ti.template()):
+    """Rut depth below ``surface`` (the contact's undisturbed level) that a Bekker column keeps
+    after Wong's elastic rebound (0 for the penalty law)."""
     rut = 0.0
     if ti.static(law != 0):
-        z_u = ti.max(0.0, -lowest)
+        z_u = ti.max(0.0, surface - lowest)
         rebound = ct.func_wong_rebound(z_u, prm_k, prm_n, prm_k0, prm_au, plastic)
         rut = z_u - ti.min(z_u, rebound)
     return rut
@@ -69,7 +71,8 @@ def kernel_bekker_rut(soil: ti.template(), law: ti.template(), rut_out: ti.templ
     """rut_out[i, j] = func_bekker_rut of every column's memory (for fields.npz)."""
     prm = soil.prm[None]
     for i, j in rut_out:
-        rut_out[i, j] = func_bekker_rut(soil.lowest[i, j], prm.k, prm.n, prm.k0, prm.a_u, prm.plastic, law)
+        rut_out[i, j] = func_bekker_rut(soil.surface[i, j], soil.lowest[i, j], prm.k, prm.n, prm.k0, prm.a_u,
+                                        prm.plastic, law)
 
 
 @ti.kernel
@@ -81,13 +84,14 @@ def kernel_record_wheel(
     # contact (kernels.contact), the terrain (engine.terrain.Terrain: the load list and the
     # surface change of the last update)
     rigid: ti.template(), tire: ti.template(), soil: ti.template(), law: ti.template(), terrain: ti.template(),
-    totals_in: ti.template(),
+    totals_in: ti.template(), grid_rut: ti.template(),
     # Out:
     surface_work_io: ti.template(), buffer_out: ti.template(),
 ):
     """One row of WHEEL_COLUMNS: forces on the wheel in the heading frame, moments about the
     axle (my = driving torque = minus the soil's moment about the spin axis), sinkage below
-    the undisturbed surface per plane, rut depth behind the wheel, soil energy and power.
+    the undisturbed surface per plane, rut depth behind the wheel (the grid's surface with
+    ``grid_rut``, one soil; else the contact's), soil energy and power.
 
     The surface work of the loads accumulates here: sum of F_z dH over the loads, with dH
     the surface change of each load's column in the last terrain update (zero without one).
@@ -109,6 +113,8 @@ def kernel_record_wheel(
         n_contact = 0
         p_max = 0.0
         for n in range(n_nodes):
+            soil.normal_work_total[None] += soil.normal_work[n]
+            soil.normal_work[n] = ti.Vector([0.0, 0.0])
             f = f_contact[n]
             F += f
             M += (pos[n] - Xs).cross(f)
@@ -143,14 +149,18 @@ def kernel_record_wheel(
         for j in range(ny):
             yc = prm.origin[1] + (j + 0.5) * prm.dx
             if 0 <= i < nx and ti.abs(yc - Xs[1]) <= half_width:
-                rut_sum += -soil.surface[i, j] + func_bekker_rut(soil.lowest[i, j], prm.k, prm.n, prm.k0, prm.a_u,
-                                                                 prm.plastic, law)
+                if ti.static(grid_rut):      # one soil: the grid's surface is the rut
+                    rut_sum += -terrain.surface[i, j]
+                else:
+                    rut_sum += -soil.surface[i, j] + func_bekker_rut(soil.surface[i, j], soil.lowest[i, j], prm.k,
+                                                                     prm.n, prm.k0, prm.a_u, prm.plastic, law)
                 rut_n += 1
         tot = totals_in[None]
         vals = ti.Vector([t, ti.cast(pass_index, float), Xs[0], vx, omega, slip,
                           ti.atan2(vy, ti.max(ti.abs(vx), 1e-12)) * 180.0 / 3.141592653589793,
                           Fh[0], Fh[1], Fh[2], Mh[0], -M.dot(spin), Mh[2], sink[0], sink[1], sink[2],
                           rut_sum / ti.max(1, rut_n), tot[1], tot[3], surface_work_io[None],
-                          ti.cast(n_contact, float), p_max])
+                          ti.cast(n_contact, float), p_max, soil.normal_work_total[None][0],
+                          soil.normal_work_total[None][1]])
         for c in ti.static(range(len(WHEEL_COLUMNS))):
             buffer_out[row, c] = vals[c]

@@ -17,6 +17,7 @@ import taichi as ti
 
 from . import compaction as kc
 from . import contact as ct
+from . import soil_flow as sf
 from . import subsoil_stress as ss
 
 
@@ -46,9 +47,29 @@ def func_terrain_compact(terrain: ti.template(), dt):
                     terrain.decay, ti.static(terrain.with_osr), terrain.law, terrain.osr_rho_s, terrain.osr_v_i,
                     terrain.osr_l_y, terrain.osr_n, terrain.osr_lambda, terrain.osr_kappa, terrain.osr_kappa2,
                     terrain.osr_p_per_sigma, ti.static(terrain.cell_area), ti.static(terrain.base_z), dt, terrain.sigma,
-                    terrain.mass, terrain.region, terrain.rho, terrain.rho_p, terrain.sigma_yield, terrain.sigma_prev,
+                    terrain.mass, terrain.region, terrain.surface_offset, terrain.rho, terrain.rho_p,
+                    terrain.sigma_yield, terrain.sigma_prev,
                     terrain.sigma_peak, terrain.energy, terrain.energy_plastic, terrain.power, terrain.depth,
                     terrain.surface, terrain.surface_change, terrain.totals)
+
+
+@ti.func
+def func_terrain_displace(terrain: ti.template(), contact: ti.template()):
+    """One soil: the rut the grid's compaction does not explain goes to berms
+    (kernels.soil_flow.func_displace); compiled in only for a Bekker contact with
+    ``coupling.surface: one_soil``."""
+    if ti.static(terrain.displaces):
+        sf.func_displace(contact.prm[None], ti.static(terrain.h0), ti.static(terrain.cell_area),
+                         ti.static(terrain.berm_axis), ti.static(terrain.berm_columns),
+                         ti.static(terrain.berm_clearance), terrain.mass, terrain.rho_p,
+                         terrain.region, terrain.bbox, contact.lowest, terrain.displaced, terrain.berm_from,
+                         terrain.berm, terrain.surface_offset, terrain.surface, terrain.surface_change,
+                         terrain.displacement_work, terrain.flow)
+
+
+@ti.kernel
+def kernel_terrain_displace(terrain: ti.template(), contact: ti.template()):
+    func_terrain_displace(terrain, contact)
 
 
 @ti.kernel
@@ -69,12 +90,14 @@ def kernel_terrain_update(terrain: ti.template(), contact: ti.template(), n_node
                           dt: float):
     """A wheel run's terrain update in one launch: the contact's mean reactions of the
     interval become the load list (kernels.contact.func_loads_to_terrain), then box and
-    reach, stress by direct summation and compaction over dt."""
+    reach, stress by direct summation, compaction over dt, and (one soil) the displaced
+    soil's berms."""
     ct.func_loads_to_terrain(n_nodes, contact, cap, terrain.load_xy, terrain.load_force, terrain.load_axis,
                              terrain.load_half, terrain.load_count, terrain.stress_cap)
     func_terrain_prepare(terrain)
     func_terrain_stress(terrain)
     func_terrain_compact(terrain, dt)
+    func_terrain_displace(terrain, contact)
 
 
 @ti.kernel

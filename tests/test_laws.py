@@ -72,7 +72,7 @@ def eval_bekker_normal(x: ti.types.ndarray(), grahn: ti.template(), out: ti.type
                                           x[i, 8], x[i, 9], grahn)
         out[i, 1] = ct.func_wong_rebound(x[i, 1], x[i, 3], x[i, 4], x[i, 5], x[i, 6], x[i, 7])
         out[i, 2] = ct.func_grahn_modulus(x[i, 3], x[i, 2], x[i, 8], x[i, 9])
-        out[i, 3] = kd.func_bekker_rut(-x[i, 1], x[i, 3], x[i, 4], x[i, 5], x[i, 6], x[i, 7], ti.static(1))
+        out[i, 3] = kd.func_bekker_rut(0.0, -x[i, 1], x[i, 3], x[i, 4], x[i, 5], x[i, 6], x[i, 7], ti.static(1))
 
 
 @ti.kernel

@@ -106,3 +106,75 @@ def test_torque_and_pull_on_coarse_columns_match_fine_ones(tmp_path):
     fine = rigid_wheel(tmp_path, 5, 0.005, ["contact.unloading=plastic"])
     assert coarse["torque_nm"] == pytest.approx(fine["torque_nm"], rel=0.03)
     assert coarse["drawbar_pull_n"] == pytest.approx(fine["drawbar_pull_n"], rel=0.03)
+
+
+# the reference case (LTX on sandy loam 11 %, 4 kN, 10 % slip) on the coarse Nm = 48 tire,
+# 2 s of rolling: the grid is on and is the one surface of the run (coupling.surface)
+LTX_ONE_SOIL = ["tire.masses_per_plane=48", "phases.1.duration_s=2.0", "steady_window_s=1.0", "snapshot_times_s=[]",
+                "vtk=false", "figures=false", "run.precision=f64", "run.threads=1"]
+
+
+@pytest.fixture(scope="module")
+def ltx_one_soil(tmp_path_factory):
+    root = tmp_path_factory.mktemp("ltx_one_soil")
+    runs = {}
+    for surface in ("one_soil", "separate"):
+        run_scenario(SCENARIOS / "rolling_ltx.yaml", LTX_ONE_SOIL + [f"coupling.surface={surface}"], out=root / surface)
+        with np.load(root / surface / "fields.npz") as f:
+            runs[surface] = (json.loads((root / surface / "summary.json").read_text()), dict(f))
+    return runs
+
+
+def test_one_soil_grid_rut_is_the_contacts_rut(ltx_one_soil):
+    """The rut of fields.npz is the grid's surface, and along the track centre it is the
+    contact's sinkage minus Wong's rebound within 10 % (it was 3.4 mm against 46 mm)."""
+    s, f = ltx_one_soil["one_soil"]
+    np.testing.assert_array_equal(f["rut_depth"], -f["surface_height"])
+    x0, x1 = s["soil_balance"]["x_range_m"]
+    xc = f["grid_origin"][0] + (np.arange(f["rut_depth"].shape[0]) + 0.5) * f["grid_spacing"][0]
+    yc = f["grid_origin"][1] + (np.arange(f["rut_depth"].shape[1]) + 0.5) * f["grid_spacing"][1]
+    strip, centre = (xc >= x0) & (xc <= x1), int(np.argmin(np.abs(yc)))
+    contact = f["bekker_rut"][strip, centre].mean()
+    assert contact > 0.03
+    assert f["rut_depth"][strip, centre].mean() == pytest.approx(contact, rel=0.10)
+    assert s["rut_depth_m"] > 0.03
+
+
+def test_one_soil_keeps_the_soil_and_puts_the_berms_beside_the_tread(ltx_one_soil):
+    """Soil volume: what the ruts lost is in the berms (none left the grid here), the stored
+    parts add up to the surface's drop, and no berm lies under the tread."""
+    s, f = ltx_one_soil["one_soil"]
+    flow = s["soil_flow_m3"]
+    area = f["grid_spacing"][0] * f["grid_spacing"][1]
+    assert flow["displaced_m3"] > 0.0
+    assert flow["berm_m3"] + flow["off_grid_m3"] == pytest.approx(flow["displaced_m3"], rel=1e-9)
+    assert f["berm"].sum() * area == pytest.approx(flow["berm_m3"], rel=1e-9)
+    assert f["displaced"].sum() * area == pytest.approx(flow["displaced_m3"], rel=1e-9)
+    assert abs(s["soil_balance"]["surface_closure"]) < 1e-6
+    yc = f["grid_origin"][1] + (np.arange(f["berm"].shape[1]) + 0.5) * f["grid_spacing"][1]
+    under = np.abs(yc) < 0.5 * 0.235 - f["grid_spacing"][1]
+    assert np.all(f["berm"][:, under] == 0.0)
+    assert f["berm"].max() > 0.005
+
+
+def test_one_soil_energy_parts_add_up_to_the_contacts_work(ltx_one_soil):
+    """Grid energy (sigma dh), displacement work (p dV) and the rebound the nodes get back,
+    each computed on its own, add up to the nodes' normal work on the soil within 2 %; the
+    rebound the nodes see agrees with Wong's line on the columns within 20 % (5 % on the
+    Nm = 100 tire of the main job; the coarse tire's nodes bounce on the unloading line)."""
+    bal = ltx_one_soil["one_soil"][0]["soil_balance"]
+    assert bal["contact_work_source"] == "tire nodes"
+    assert min(bal["grid_energy_j_per_m"], bal["displacement_work_j_per_m"], bal["rebound_energy_j_per_m"]) > 0.0
+    assert abs(bal["closure"]) <= 0.02
+    assert bal["rebound_energy_j_per_m"] == pytest.approx(bal["wong_rebound_j_per_m"], rel=0.20)
+
+
+def test_one_soil_leaves_a_single_pass_contact_alone(ltx_one_soil):
+    """The berms lie beside the tread: drawbar pull, torque and sinkage of one soil and of
+    separate (classic Bekker beside an independent grid) agree within 1 %."""
+    one, sep = ltx_one_soil["one_soil"][0], ltx_one_soil["separate"][0]
+    for key in ("drawbar_pull_n", "torque_nm", "sinkage_m"):
+        assert one[key] == pytest.approx(sep[key], rel=0.01), key
+    assert sep["surface"] == "separate" and "soil_flow_m3" not in sep
+    # separate: the grid's surface is its compaction alone, far above the contact's rut
+    assert -sep["soil_balance"]["net_surface_drop_m3_per_m"] < sep["soil_balance"]["rut_m3_per_m"] + 1e-12

@@ -8,7 +8,7 @@ tire: rigid_1372x305
 soil: sandy_loam_11
 terrain: {length_m: 3.0, width_m: 0.6, spacing_m: 0.02, depth_m: 0.5, cells_per_column: 20, origin_m: [-0.9, -0.3]}
 contact: {normal_law: bekker}
-coupling: {terrain: true, terrain_feedback: false, terrain_dt_s: 0.002}
+coupling: {terrain: true, terrain_dt_s: 0.002}
 drivers: {vertical: load, vertical_load_n: 4000.0, spin: slip_ratio, slip_ratio: 0.1}
 phases:
   - {name: settle, duration_s: 0.3, drivers: {forward_speed_m_s: 0.0, slip_ratio: 0.0}}

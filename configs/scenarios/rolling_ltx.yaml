@@ -2,8 +2,9 @@
 # 4 kN, settled at rest, then driven at 1 m/s and 10 % slip (SAE).  Contact: Bekker with
 # Wong unloading, Janosi-Hanamoto shear, sidewall bulldozing.  The terrain grid (20 mm
 # columns, 0.5 m deep in 20 cells) computes subsoil stress, compaction, energy and power
-# every 2 ms from the averaged contact reactions; the Bekker law supplies the sinkage, so
-# the compacted surface is not fed back (terrain_feedback false: see the README).
+# every 2 ms from the averaged contact reactions.  One soil (coupling.surface, the default):
+# the grid's surface is the contact's rut, its compaction plus the soil displaced into
+# berms beside the track (summary.json: soil_balance, soil_flow_m3).
 kind: wheel
 description: LTX tire, sandy loam 11 %, 4 kN, 1 m/s, 10 % slip
 tire: michelin_ltx_at2
@@ -21,7 +22,6 @@ contact:
   bulldozing: true
 coupling:
   terrain: true
-  terrain_feedback: false
   terrain_dt_s: 0.002
 drivers:
   vertical: load

@@ -24,7 +24,6 @@ contact:
   bulldozing: true
 coupling:
   terrain: true
-  terrain_feedback: false
   terrain_dt_s: 0.01
 drivers:
   vertical: load

@@ -1,0 +1,152 @@
+"""One soil (``coupling.surface: one_soil``): the soil a Bekker rut holds that the grid's
+compaction does not explain is displaced into berms beside the track (MODEL 5c).
+
+The Bekker contact (kernels.contact) sinks each column to its memory z_u and lets it
+rebound along Wong's line to the plastic rut r_b = z_u - rebound.  The grid's density law
+compacts the same column by s_c = sum_k (h_0 - m_k / rho_p,k), its plastic settlement.  The
+rest of the rut, d = max(0, r_b - s_c), is not volume change: it is soil pushed out of the
+column, as SCM's bulldozing flow moves it.  Here it moves sideways, half to each side of
+the track, spread evenly over ``berm_columns`` columns from the first column on that side
+that the tread has never touched (chosen once per source column, so that the flow is
+reversible: when the grid's compaction catches up with the rut, the compaction lags the
+stress by tau, d shrinks and its berm with it).  Soil volume is conserved exactly:
+the berms hold what the ruts lost, less what left the grid at its edges (counted).
+
+The grid's surface is then base + sum of cell heights + berm - d: the rut of every
+output, within the compaction's elastic part of the contact's rut.  The contact sees the
+berms: its surface is the berm field (soil above the undisturbed level), and the
+memory of a column that receives berm rises with it, so the berm is virgin soil to a
+tread that reaches it.
+
+This module holds Taichi funcs only; it never imports ``engine``.
+"""
+import taichi as ti
+
+from . import contact as ct
+from . import subsoil_stress as ss
+
+UNSET = -1          # berm_from: no target chosen yet
+OFF_GRID = -2       # berm_from: no untouched column on that side (the soil leaves the grid)
+
+
+@ti.func
+def func_column_sinkage(H, lowest):
+    """Largest sinkage z_u of a column: its memory below its undisturbed (berm) surface."""
+    return ti.max(0.0, H - lowest)
+
+
+@ti.func
+def func_plastic_rut(z_u, prm):
+    """The rut r_b a Bekker column keeps after Wong's rebound from z_u (m, >= 0)."""
+    rebound = ct.func_wong_rebound(z_u, prm.k, prm.n, prm.k0, prm.a_u, prm.plastic)
+    return z_u - ti.min(z_u, rebound)
+
+
+@ti.func
+def func_find_berm(i, j, s: ti.template(), axis: ti.template(), lo, hi, origin, spacing, berm_in: ti.template(),
+                   lowest_in: ti.template()):
+    """Index along the lateral ``axis`` of the first column from (i, j) in direction s (+1 or
+    -1) whose memory has never gone below its surface and whose centre lies outside the
+    loads' lateral extent [lo, hi] (so that no berm lands where the tread has yet to
+    reach: at the front of the patch the edges of the track are still untouched);
+    OFF_GRID if none."""
+    n_b = ti.static(berm_in.shape[axis])
+    c = j if ti.static(axis == 1) else i
+    found = OFF_GRID
+    step = c + s
+    while 0 <= step < n_b and found == OFF_GRID:
+        ii, jj = i, step
+        if ti.static(axis == 0):
+            ii, jj = step, j
+        centre = origin + (step + 0.5) * spacing
+        if (centre < lo or centre > hi) and lowest_in[ii, jj] >= berm_in[ii, jj] - 1e-9:
+            found = step
+        step += s
+    return found
+
+
+@ti.func
+def func_spread_berm(i, j, start, s: ti.template(), share, axis: ti.template(), n_cols: ti.template(),
+                     berm_io: ti.template(), lowest_io: ti.template(), offset_io: ti.template(),
+                     surface_io: ti.template(), surface_change_io: ti.template()):
+    """Add ``share`` (m over one column) evenly to n_cols columns from ``start`` outwards in
+    direction s; returns what fell off the grid (m over one column)."""
+    n_b = ti.static(berm_io.shape[axis])
+    lost = 0.0
+    each = share / n_cols
+    if start == OFF_GRID:
+        lost = share
+    else:
+        for q in range(n_cols):
+            c = start + s * q
+            if 0 <= c < n_b:
+                ii, jj = i, c
+                if ti.static(axis == 0):
+                    ii, jj = c, j
+                # an untouched column's memory is its surface: it rises with the berm
+                if lowest_io[ii, jj] >= berm_io[ii, jj] - 1e-9:
+                    ti.atomic_add(lowest_io[ii, jj], each)
+                ti.atomic_add(berm_io[ii, jj], each)
+                ti.atomic_add(offset_io[ii, jj], each)
+                ti.atomic_add(surface_io[ii, jj], each)
+                ti.atomic_add(surface_change_io[ii, jj], each)
+            else:
+                lost += each
+    return lost
+
+
+@ti.func
+def func_displace(
+    # Model: the contact's parameters (kernels.contact.params_type), grid constants:
+    prm, h0: float, cell_area: float, axis: ti.template(), n_cols: ti.template(), half_track: float,
+    # State in (bbox_in: the loads' box, xmin, xmax, ymin, ymax):
+    mass_in: ti.template(), rho_p_in: ti.template(), region_in: ti.template(), bbox_in: ti.template(),
+    # State in/out:
+    lowest_io: ti.template(), displaced_io: ti.template(), berm_from_io: ti.template(), berm_io: ti.template(),
+    offset_io: ti.template(), surface_io: ti.template(), surface_change_io: ti.template(),
+    displacement_work_io: ti.template(),
+    # Out: (displaced, berm, left the grid) volumes, m^3, running totals
+    flow_io: ti.template(),
+):
+    """Bring every column in the loads' reach (now or at the two updates before) to
+    d = max(0, r_b - s_c), move the change of d into its berms (module docstring) and keep
+    the work of the displacement per column (J)."""
+    nz = ti.static(mass_in.shape[2])
+    # no berm inside the loads' lateral extent, nor within half a tread of its middle (at
+    # touch-down only the middle of the tread bears yet)
+    box = bbox_in[None]
+    mid = 0.5 * (box[2 * axis] + box[2 * axis + 1])
+    lo = ti.min(box[2 * axis], mid - half_track)
+    hi = ti.max(box[2 * axis + 1], mid + half_track)
+    u = ss.func_union(ss.func_union(region_in[0], region_in[1]), region_in[2])
+    for i, j in ti.ndrange((u[0], u[1]), (u[2], u[3])):
+        z_u = func_column_sinkage(berm_io[i, j], lowest_io[i, j])
+        if z_u > 0.0:
+            settle = 0.0
+            for k in range(nz):
+                settle += h0 - mass_in[i, j, k] / rho_p_in[i, j, k]
+            d_new = ti.max(0.0, func_plastic_rut(z_u, prm) - settle)
+            delta = d_new - displaced_io[i, j]
+            if delta != 0.0:
+                sides = berm_from_io[i, j]
+                if sides[0] == UNSET:
+                    sides = ti.Vector([
+                        func_find_berm(i, j, -1, axis, lo, hi, prm.origin[axis], prm.dx, berm_io, lowest_io),
+                        func_find_berm(i, j, 1, axis, lo, hi, prm.origin[axis], prm.dx, berm_io, lowest_io)])
+                    berm_from_io[i, j] = sides
+                # the work of pushing it out: the contact's pressure on the column now, which is
+                # on Bekker's virgin line whenever d grows (d grows only with z_u); when the
+                # compaction catches up and d shrinks, its work shrinks in proportion
+                if delta > 0.0:
+                    displacement_work_io[i, j] += ct.func_bekker_pressure(z_u, prm.k, prm.n) * delta * cell_area
+                else:
+                    displacement_work_io[i, j] *= d_new / displaced_io[i, j]
+                displaced_io[i, j] = d_new
+                offset_io[i, j] -= delta
+                surface_io[i, j] -= delta
+                surface_change_io[i, j] -= delta
+                lost = func_spread_berm(i, j, sides[0], -1, 0.5 * delta, axis, n_cols, berm_io, lowest_io,
+                                        offset_io, surface_io, surface_change_io)
+                lost += func_spread_berm(i, j, sides[1], 1, 0.5 * delta, axis, n_cols, berm_io, lowest_io,
+                                         offset_io, surface_io, surface_change_io)
+                flow_io[None] += ti.Vector([delta, delta - lost, lost]) * cell_area
