@@ -4,7 +4,7 @@
   range its model declares (ge/gt/le/lt), the rest as shipped; the loaded model dumps and
   validates back to itself.
 * Random corruptions never give a traceback: a value of the wrong kind or out of range at
-  any key, an unknown key at any depth, a top-level key removed, bytes spliced into the
+  any key or in place of any section, an unknown key at any depth, a top-level key removed, bytes spliced into the
   file, the file cut short or a line repeated.  ``terratire run`` on it exits 2 with one
   line on stderr and no run directory, before any simulation; a corruption that passes
   every check (a comment hit, an optional key cut) is allowed.
@@ -180,7 +180,10 @@ def _refused_in_one_line(target, overrides, out, capsys):
 
 @pytest.mark.parametrize("name", CORRUPTED)
 def test_a_bad_value_anywhere_is_one_line(name, tmp_path, capsys, no_simulation):
-    keys = [k for k, _ in _leaves(RESOLVED[name])]
+    leaves = [k for k, _ in _leaves(RESOLVED[name])]
+    # whole sections too (soil.bekker=5), and the scenario-level drivers block a wheel run consumes
+    sections = sorted({".".join(k.split(".")[:n]) for k in leaves for n in range(1, k.count(".") + 1)})
+    keys = leaves + sections + ["drivers"]
 
     @settings(**SETTINGS)
     @given(st.sampled_from(keys), BAD_VALUES)
