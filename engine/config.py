@@ -601,13 +601,31 @@ class Coupling(Strict):
     """Staggered tire-terrain coupling (MODEL section 1)."""
 
     terrain: bool = Field(True, description="compute subsoil stress, compaction, energy and power")
-    terrain_feedback: bool = Field(True, description="the contact sees the compacted surface (use with "
-                                                         "penalty; the Bekker law already holds the sinkage)")
-    terrain_dt_s: float = Field(0.002, gt=0.0, le=1.0, description="terrain update interval, s (contact "
-                                                                   "reactions averaged over it); refused above 1 s "
-                                                                   "and above the shortest phase")
+    surface: Literal["one_soil", "separate"] = Field(
+        "one_soil", description="one_soil: the contact and the grid share one surface: with a Bekker law the grid's "
+                                "surface follows the contact's rut (the part of the sinkage that is not the grid's "
+                                "compaction is soil displaced into berms beside the track, which the contact then "
+                                "sees), with the penalty law the tire presses into the compacted grid; separate: "
+                                "classic terramechanics, the contact's Bekker soil and the grid side by side, the "
+                                "grid's surface neither seen by the contact nor made to follow its rut")
+    berm_width_m: float = Field(0.1, gt=0.0, le=2.0, description="width (m) over which the soil displaced from a "
+                                                                  "rut column spreads on each side of the track, "
+                                                                  "from the first column the tread never touched")
+    terrain_dt_s: float = Field(0.002, gt=0.0, le=1.0, description="terrain update interval, s (contact reactions "
+                                                                   "averaged over it); refused above 1 s and above the"
+                                                                   " shortest phase")
     cap_at_contact_pressure: bool = Field(True, description="cap sigma_z at the interval's largest contact "
                                                             "pressure")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_terrain_feedback(cls, data):
+        """terrain_feedback (before 0.3) meant different things for the two laws: refuse it by name
+        rather than guess which ``surface`` a file wanted."""
+        if isinstance(data, dict) and "terrain_feedback" in data:
+            raise ValueError("terrain_feedback was replaced by surface: one_soil (the default: one surface for "
+                             "the contact and the grid) or separate (the Bekker contact and the grid side by side)")
+        return data
 
 
 class WheelScenario(Strict):
