@@ -361,6 +361,13 @@ def test_local_cluster_equals_serial_runs_compiles_once_per_worker_records_failu
         assert all(float(r["wall_s"]) < 0.3 * float(mine[0]["wall_s"]) for r in mine[1:])
     assert (out / "sweep_curves.png").is_file() and (out / "sweep_map.png").is_file()
     assert (out / "sweep_risk.png").is_file()
+    with np.load(out / "steady_series.npz") as f:
+        cols = list(f["columns"])
+        assert len(f["points"]) == 4 and "t_s" in cols
+        series = f["p_slip_ratio0.2_vertical_load_n2000_statenull"]
+        ts = np.loadtxt(out / "slip_ratio0.2_vertical_load_n2000_statenull" / "timeseries.csv", delimiter=",",
+                        skiprows=1)
+        assert 0 < len(series) < len(ts) and np.array_equal(series, ts[-len(series):])     # the steady window
     again = st.run_study(plan, out, workers=2, threads=1)
     assert again["ran"] == 0 and again["skipped"] == 5
 
@@ -432,3 +439,11 @@ def test_scheduler_flag_runs_on_a_scheduler_and_worker_started_apart(repo, tmp_p
                 p.wait(timeout=30)
             except subprocess.TimeoutExpired:
                 os.killpg(p.pid, signal.SIGKILL)
+
+
+def test_docs_studies_md_key_tables_match_the_models():
+    """docs/studies.md's key tables come from the study models (python -m terratire.engine.study)."""
+    text = st.DOCS_PATH.read_text(encoding="utf-8")
+    assert st.docs_text(text) == text, "run python -m terratire.engine.study"
+    for model in (st.Study, st.Axis, st.Range):
+        assert all(f.description for f in model.model_fields.values())
