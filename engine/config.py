@@ -11,6 +11,7 @@ Units: SI throughout; angles in degrees only under keys ending in ``_deg``.
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 from typing import Annotated, Any, Dict, List, Literal, Optional, Tuple, Union
 
@@ -772,12 +773,19 @@ def apply_overrides(data: Dict[str, Any], overrides: List[str], source: Path) ->
             node[last] = parse_scalar(text)
 
 
+LAW_TAGS = ("larson", "osullivan_robertson")
+
+
 def _format_validation(exc: ValidationError, source: Path) -> str:
     err = exc.errors()[0]
-    key = ".".join(str(p) for p in err["loc"]) or "(top level)"
+    # the compression law's tag (soil.layers.0.compression.larson.sigma_k_pa) is no key of the file
+    key = ".".join(str(p) for p in err["loc"] if p not in LAW_TAGS) or "(top level)"
     msg = err["msg"]
     if msg.startswith("Value error, "):          # a model's own check: its message names its keys
         msg = msg[len("Value error, "):]
+        named = re.match(r"([A-Za-z_][\w.]*): (.*)$", msg)
+        if key == "(top level)" and named:
+            key, msg = named.groups()
     if err["type"] == "extra_forbidden":
         msg = "unknown key (misspelled?)"
     elif err["type"] == "missing":

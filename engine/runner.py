@@ -362,6 +362,14 @@ def _read_text(path: Path, run_dir: Path, what: str) -> str:
         raise ConfigError(f"{run_dir}: {path.name}: not UTF-8 text (expected {what})") from None
 
 
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
 def read_timeseries(path: Path, run_dir: Path) -> Tuple[List[str], np.ndarray]:
     """The header and rows of a run's ``timeseries.csv``; a truncated or damaged file is a
     one-line ConfigError naming its line."""
@@ -374,15 +382,16 @@ def read_timeseries(path: Path, run_dir: Path) -> Tuple[List[str], np.ndarray]:
     rows = []
     for n, line in enumerate(lines[1:], start=2):
         cells = line.split(",")
-        try:
-            row = [float(c) for c in cells]
-        except ValueError:
-            row = None
-        if row is None or len(row) != len(columns):
+        if len(cells) != len(columns):
             raise ConfigError(f"{run_dir}: timeseries.csv: line {n}: {len(cells)} values where the header has "
-                              f"{len(columns)} columns, or not numbers (a truncated or damaged file; expected "
-                              f"rows of {len(columns)} numbers)")
-        rows.append(row)
+                              f"{len(columns)} columns (a truncated or damaged file; expected rows of "
+                              f"{len(columns)} numbers)")
+        try:
+            rows.append([float(c) for c in cells])
+        except ValueError:
+            bad = next(c for c in cells if not _is_number(c))
+            raise ConfigError(f"{run_dir}: timeseries.csv: line {n}: {bad[:20]!r} is not a number (a damaged "
+                              f"file; expected rows of {len(columns)} numbers)") from None
     return columns, np.array(rows, dtype=np.float64).reshape(len(rows), len(columns))
 
 
