@@ -100,11 +100,15 @@ def node_geometry(spec: TireSpec):
 def stable_time_step(spec: TireSpec, ground: Optional[GroundContact] = None) -> float:
     """Largest stable and energy-consistent time step of the tire (s).
 
-    Two limits, the smaller wins: the elastic one, 0.9 x 2 / omega_max with a
-    Gershgorin bound on K / m (the ground's explicit penalty damping shortens it by
-    sqrt(1 + zeta^2) - zeta); and that of the ring damper, 0.9 m / (2 c4), whose
-    neighbour coupling is explicit.  The rim and sidewall-belt dampers are integrated by
-    backward Euler (kernels.tire_dynamics.func_implicit_local_damping) and set no limit.
+    The elastic limit, 0.9 x 2 / omega_max with a Gershgorin bound on K / m of the
+    elements integrated explicitly (the ground's explicit penalty damping shortens it by
+    sqrt(1 + zeta^2) - zeta).  The ring's bending k3 and stretch k4 springs and its damper
+    c4 are integrated implicitly (kernels.tire_dynamics.func_ring_implicit: stable for any
+    dt), the rim and sidewall-belt dampers by backward Euler
+    (kernels.tire_dynamics.func_implicit_local_damping): none of them sets a limit.  The
+    explicit ones left are the rim-sidewall springs k1 k2 k7, the sidewall-belt springs
+    k5 k6 k8 and the ground.  (Before the ring was implicit, the LTX's limit was 1.2e-4 s,
+    set by the ring damper c4, with the bending spring k3 next at 1.5e-4 s.)
     """
     g = ground or GroundContact()
     if spec.model == "rigid":
@@ -114,16 +118,11 @@ def stable_time_step(spec: TireSpec, ground: Optional[GroundContact] = None) -> 
         return 0.9 * 2.0 / math.sqrt(g.stiffness_n_m * in_contact / rim_mass)
     k1, k2, k3, k4, k5, k6, k7, k8 = element_values(spec)[0]
     m = spec.tire_mass_kg / (3 * spec.masses_per_plane)
-    side = max(k1 + 4 * k3 + 2 * k6, k2 + 4 * k4 + 2 * k8, k7 + 2 * k5)
-    belt = max(4 * k3 + 4 * k6, 4 * k4 + 4 * k8, 4 * k5)
+    side = max(k1 + 2 * k6, k2 + 2 * k8, k7 + 2 * k5)
+    belt = max(4 * k6, 4 * k8, 4 * k5)
     w = math.sqrt((max(side, belt) + g.stiffness_n_m) / m)
     zeta = g.damping_n_s_m / (2.0 * m * w)
-    elastic = 0.9 * 2.0 / w * (math.sqrt(1 + zeta ** 2) - zeta)
-    # Only the ring damper c4 is partly explicit (neighbours' rates, a Jacobi split): beyond
-    # dt ~ m / (2 c4) the split overshoots; the other dampers are backward Euler.
-    c4 = element_values(spec)[1][3]
-    damping = 0.9 * m / (2 * c4) if c4 > 0 else math.inf
-    return min(elastic, damping)
+    return 0.9 * 2.0 / w * (math.sqrt(1 + zeta ** 2) - zeta)
 
 
 class Tire(backend.StateBlock):
@@ -163,6 +162,9 @@ class Tire(backend.StateBlock):
         self.u, self.ec, self.er = vec(), vec(), vec()
         self.pos, self.vel, self.d, self.dd, self.f_elem, self.f_contact = vec(), vec(), vec(), vec(), vec(), vec()
         self.axis_c, self.axis_r = vec(), vec()      # nodes' world axes (work, per sub-step)
+        # the ring's implicit step (kernels.tire_dynamics.func_ring_implicit): each node's
+        # explicit velocity change of the sub-step, and the solve's work
+        self.ring_dv, self.ring_work = vec(), vec()
         self.node_mass = ti.field(float, n_alloc)
         self.u.from_numpy(pad(u))
         self.ec.from_numpy(pad(ec))

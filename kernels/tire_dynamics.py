@@ -22,10 +22,13 @@ keeps its energy (up to the integrator's bounded oscillation).
 
 Ground (static choice): none, a rigid plane z = ground_z with penalty stiffness/damping
 per node and regularised Coulomb friction, or the soil (kernels.contact.func_soil_force,
-evaluated every sub-step).  Integration: symplectic Euler for nodes and rim; the
-rim-sidewall and sidewall-belt dampers by backward Euler (func_implicit_local_damping),
-the ring damper's own part implicitly (func_ring_self_damping); rim
-orientation by the exact rotation of w dt (Rodrigues) and re-orthonormalisation.
+evaluated every sub-step).  Integration: symplectic Euler for nodes and rim; the ring's
+stiff linear elements (bending k3, stretch k4 and its damper c4) implicitly by one cyclic
+tridiagonal solve per plane and component (func_ring_implicit), so that they set no
+limit on the step (the LTX's was 1.2e-4 s, from c4, and 1.5e-4 s from k3; now 7e-4 s on
+sandy loam, from the sidewall-belt springs); the rim-sidewall and sidewall-belt dampers
+by backward Euler (func_implicit_local_damping); rim orientation by the exact rotation
+of w dt (Rodrigues) and re-orthonormalisation.
 Rim DOFs (world x, y, z; rotations about the drive frame's heading, spin and vertical
 axes) may each be free or held at a prescribed velocity (drivers, engine.drivers).
 ``rigid`` (static) makes the nodes follow the rim: a rigid wheel, whose contact forces
@@ -221,15 +224,91 @@ def func_node_element_force(n, nm: ti.i32, R, prm, axis_c, axis_r, d, dd):
     return f
 
 
-@ti.func
-def func_ring_self_damping(prm):
-    """Coefficients (c, y, r) with which a node's own velocity enters the ring damper c4.
+# the ring's stiff linear parts, integrated implicitly (kernel_tire_substeps): the spring
+# filter (M + RING_BETA dt^2 K) dv = dt F is symplectic Euler with a heavier mass for the
+# stiff modes only; stable for any dt when RING_BETA >= 1/4 (1/2: a margin), its frequency
+# error RING_BETA (omega dt)^2 / 2 on the slow modes (0.4 % for the LTX's first bending mode)
+RING_BETA = 0.5
 
-    The part is exactly diagonal in the node's local frame; integrating it implicitly,
-    dv = dt F / (m + dt D), and the neighbours' part explicitly is a Jacobi split of a
-    diagonally dominant damping matrix: stable for any dt, accurate below dt ~ m / c4.
+
+@ti.func
+def func_ring_coefficients(nm: ti.i32, dt, prm, m):
+    """Per unit node mass, the coupling a of the ring's implicit system on each plane,
+    ((1 + 2 a) I - a (S + S^T)) x = b (S: the cyclic shift along the ring), for the
+    circumferential components (the ring damper c4 by backward Euler and the stretch
+    spring k4 by the filter) and the radial ones (the bending spring k3 by the filter)."""
+    a_c = (dt * prm.c[3] + RING_BETA * dt * dt * prm.k[3]) / m
+    a_r = RING_BETA * dt * dt * prm.k[2] / m
+    return a_c, a_r
+
+
+@ti.func
+def func_ring_solve(nm: ti.i32, base, comp: ti.template(), a, work):
+    """Solve ((1 + 2 a) I - a (S + S^T)) x = b in place on component ``comp`` of
+    work[base .. base + nm), b on entry, x (times a / lam) on return; returns lam / a, the
+    factor that completes x (1 when a = 0: x = b).
+
+    The cyclic matrix factors as (a / lam) (I - lam S)(I - lam S^T), lam + 1 / lam = (1 + 2 a) / a,
+    0 < lam < 1: two first-order cyclic recursions, each started from its exact periodic
+    value sum_j lam^j b_(i-j) / (1 - lam^nm).  O(nm), no division in the loops.
     """
-    return ti.Vector([2.0 * prm.c[3], 0.0, 0.0])
+    scale = 1.0
+    if a > 0.0:
+        diag = 1.0 + 2.0 * a
+        lam = 2.0 * a / (diag + ti.sqrt(diag * diag - 4.0 * a * a))     # the root below 1, no cancellation
+        lam_n = ti.pow(lam, ti.cast(nm, float))
+        inv = 1.0 / (1.0 - lam_n)
+        s = work[base][comp] * 0.0
+        p = s + 1.0
+        for j in range(nm):                        # z_0 = sum_j lam^j b_(-j)
+            s += p * work[base + (nm - j) % nm][comp]
+            p *= lam
+        z = s * inv
+        work[base][comp] = z
+        for i in range(1, nm):                     # z_i = b_i + lam z_(i-1)
+            z = work[base + i][comp] + lam * z
+            work[base + i][comp] = z
+        s = z * 0.0
+        p = s + 1.0
+        for j in range(nm):                        # w_(nm-1) = sum_j lam^j z_(nm-1+j)
+            s += p * work[base + (nm - 1 + j) % nm][comp]
+            p *= lam
+        w = s * inv
+        work[base + nm - 1][comp] = w
+        for k in range(1, nm):                     # w_i = z_i + lam w_(i+1)
+            i = nm - 1 - k
+            w = work[base + i][comp] + lam * w
+            work[base + i][comp] = w
+        scale = lam / a
+    return scale
+
+
+@ti.func
+def func_ring_implicit(nm: ti.i32, dt, Xs, Rs, prm, node_mass, axis_c, axis_r, pos, vel, dv_in, work):
+    """The ring's implicit step on the sub-step's velocity changes: ``dv_in[n]`` holds node
+    n's explicit change (local c, y, r) from every force at the sub-step's start; the
+    circumferential and radial parts are replaced by the solution of the ring system of
+    each plane (func_ring_coefficients), and the rim takes the reaction of the change
+    (the element forces the nodes felt).  Returns (force, torque) on the rim."""
+    F = ti.Vector([0.0, 0.0, 0.0])
+    T = ti.Vector([0.0, 0.0, 0.0])
+    m = node_mass[0]
+    a_c, a_r = func_ring_coefficients(nm, dt, prm, m)
+    for n in range(3 * nm):
+        work[n] = dv_in[n]
+    sc = work[0][0] * 0.0
+    sr = sc
+    for plane in range(3):
+        sc = func_ring_solve(nm, plane * nm, 0, a_c, work)
+        sr = func_ring_solve(nm, plane * nm, 2, a_r, work)
+    for n in range(3 * nm):
+        Ec, Ey, Er = func_axes(Rs, axis_c, axis_r, n)
+        change = (sc * work[n][0] - dv_in[n][0]) * Ec + (sr * work[n][2] - dv_in[n][2]) * Er
+        vel[n] += change
+        f = node_mass[n] / dt * change
+        F -= f
+        T -= (pos[n] - Xs).cross(f)
+    return F, T
 
 
 @ti.func
@@ -300,10 +379,11 @@ def func_ground_force(p, v, prm):
 @ti.func
 def func_node_contact_step(n, fe, dt, Xs, Rs, g, rigid: ti.template(), ground: ti.template(), soil: ti.template(),
                            law: ti.template(), nodes_parallel: ti.template(), prm, node_mass, axis_c, axis_r, pos,
-                           vel, f_contact):
-    """Node n's ground force and, for a deformable tire, its velocity update under the
-    element force ``fe``; returns (ground force and its moment about the rim centre, the
-    rim's force, the rim's torque) for the sums of the sub-step."""
+                           vel, f_contact, dv_out):
+    """Node n's ground force and, for a deformable tire, its explicit velocity update under
+    the element force ``fe``, also written to ``dv_out[n]`` (local c, y, r) for the ring's
+    implicit step that follows (func_ring_implicit); returns (ground force and its moment
+    about the rim centre, the rim's force, the rim's torque) for the sums of the sub-step."""
     fc = ti.Vector([0.0, 0.0, 0.0])
     if ti.static(ground == GROUND_RIGID):
         fc = func_ground_force(pos[n], vel[n], prm)
@@ -319,16 +399,14 @@ def func_node_contact_step(n, fe, dt, Xs, Rs, g, rigid: ti.template(), ground: t
     if ti.static(not rigid):
         m = node_mass[n]
         acc = (fe + fc) / m + g - prm.global_damp * vel[n]
-        # the ring damper's own part implicitly (see func_ring_self_damping)
         Ec, Ey, Er = func_axes(Rs, axis_c, axis_r, n)
-        a_loc = func_project(Ec, Ey, Er, acc)
-        D = func_ring_self_damping(prm)
-        dv = dt * a_loc * m / (m + dt * D)
+        dv = dt * func_project(Ec, Ey, Er, acc)
+        dv_out[n] = dv
         vel[n] += func_world(Ec, Ey, Er, dv)
-        # the rim takes the reaction of the element force the node actually felt
-        fe_eff = fe - func_world(Ec, Ey, Er, D * dv)
-        F = -fe_eff
-        T = -rel.cross(fe_eff)
+        # the rim takes the reaction of the element force (the ring's implicit step adds
+        # the reaction of its change)
+        F = -fe
+        T = -rel.cross(fe)
     return ti.Vector([fc[0], fc[1], fc[2], mc[0], mc[1], mc[2]]), F, T
 
 
@@ -412,11 +490,16 @@ def kernel_tire_substeps(n_sub: ti.i32, dt: float, rim_mass: float, rigid: ti.te
         ctot = ti.Vector([0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
         for n in range(n_nodes):
             c6, Fn, Tn = func_node_contact_step(n, f_elem[n], dt, Xs, Rs, g, rigid, ground, soil, law, False,
-                                                prm[None], node_mass, axis_c, axis_r, pos, vel, f_contact)
+                                                prm[None], node_mass, axis_c, axis_r, pos, vel, f_contact,
+                                                tire.ring_dv)
             ctot += c6
             F += Fn
             T += Tn
         if ti.static(not rigid):
+            Fr, Tr = func_ring_implicit(nm, dt, Xs, Rs, prm[None], node_mass, axis_c, axis_r, pos, vel, tire.ring_dv,
+                                        tire.ring_work)
+            F += Fr
+            T += Tr
             Fd, Td = func_implicit_local_damping(nm, dt, Xs, Vs, Ws, Rs, prm[None], node_mass, axis_c, axis_r, pos,
                                                  vel)
             F += Fd
@@ -482,10 +565,16 @@ def kernel_tire_substeps_block(n_sub: ti.i32, dt: float, rim_mass: float, rigid:
                     fe = func_node_element_force(n, nm, Rs, p, axis_c, axis_r, d, dd)
                     f_elem[n] = fe
                 c6, Fn, Tn = func_node_contact_step(n, fe, dt, Xs, Rs, g, rigid, ground, soil, law, True, p,
-                                                    node_mass, axis_c, axis_r, pos, vel, f_contact)
+                                                    node_mass, axis_c, axis_r, pos, vel, f_contact, tire.ring_dv)
                 acc += ti.Vector([c6[0], c6[1], c6[2], c6[3], c6[4], c6[5], Fn[0], Fn[1], Fn[2], Tn[0], Tn[1], Tn[2]])
                 n += TIRE_BLOCK
             ti.simt.block.sync()
+            if ti.static(not rigid):
+                if tid == 0:        # the ring's recursions are serial: one thread (not yet timed on a GPU)
+                    Fr, Tr = func_ring_implicit(nm, dt, Xs, Rs, p, node_mass, axis_c, axis_r, pos, vel, tire.ring_dv,
+                                                tire.ring_work)
+                    acc += ti.Vector([0.0] * 6 + [Fr[0], Fr[1], Fr[2], Tr[0], Tr[1], Tr[2]])
+                ti.simt.block.sync()
             if ti.static(not rigid):
                 a = tid
                 while a < nm:

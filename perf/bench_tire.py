@@ -5,7 +5,10 @@ plane, f32 and f64, (a) in free flight (elements, rim, integration only) and (b)
 3 cm into sandy loam 11 % with Bekker contact, Janosi shear and bulldozing at every node
 (the rolling runs' inner loop).  Also reports each tire's largest stable dt and the
 real-time cost it implies at the wheel runs' default dt (0.8 of the limit): us per
-sub-step / dt = wall/sim of the tire alone.  On CUDA both step kernels are timed: the
+sub-step / dt = wall/sim of the tire alone.  The limit is the wheel runs' own
+(engine.simulation.tire_time_step: with the stiffest contact the soil offers a node), in
+both rows.  (Before the ring was integrated implicitly the
+limit was the ring damper's, 1.2e-4 s at Nm = 100, whatever the ground.)  On CUDA both step kernels are timed: the
 serial one (one GPU thread) and the block one (kernel_tire_substeps_block, the default
 there), so the table shows what the block buys.
 
@@ -25,7 +28,9 @@ def time_case(nm: int, precision: str, contact: bool, steps: int, threads: int =
     from ..engine.config import ContactOptions, TerrainGrid, load_soil, read_yaml, validate
     from ..engine.config import TireSpec
     from ..engine.contact import SoilContact
-    from ..engine.simulation import DEFAULT_DT_FRACTION
+    from types import SimpleNamespace
+
+    from ..engine.simulation import DEFAULT_DT_FRACTION, soil_contact_ground
     from ..engine.tire import Tire, stable_time_step
 
     backend.init(arch, threads, precision)
@@ -33,11 +38,14 @@ def time_case(nm: int, precision: str, contact: bool, steps: int, threads: int =
     data["masses_per_plane"] = nm
     spec = validate(TireSpec, data, "michelin_ltx_at2.yaml")
     tire = Tire(spec, ground=None, step_kernel=kernel)
-    limit = stable_time_step(spec)
+    soil = load_soil("sandy_loam_11")
+    # the wheel runs' limit on this soil (engine.simulation.tire_time_step: the stiffest
+    # contact the soil offers a node), in free flight too, so that the rows compare
+    limit = stable_time_step(spec, soil_contact_ground(spec, SimpleNamespace(contact=ContactOptions(), soil=soil)))
     dt = DEFAULT_DT_FRACTION * limit             # the wheel runs' default sub-step
     if contact:
         grid = TerrainGrid(length_m=2.0, width_m=1.0, spacing_m=0.02, depth_m=0.5, cells_per_column=1)
-        tire.attach_soil(SoilContact(spec, tire.pos.shape[0], load_soil("sandy_loam_11"), ContactOptions(), grid))
+        tire.attach_soil(SoilContact(spec, tire.pos.shape[0], soil, ContactOptions(), grid))
         tire.place(height=spec.unloaded_radius_m - 0.03, velocity=(1.0, 0.0, 0.0),
                    omega=(0.0, 1.1 / spec.unloaded_radius_m, 0.0))
         tire.hold([1, 1, 1, 1, 1, 1], [1.0, 0.0, 0.0, 0.0, 1.1 / spec.unloaded_radius_m, 0.0])

@@ -258,3 +258,64 @@ def test_gpu_block_step_follows_the_serial_step(arch, repo, scenario, overrides)
     assert np.allclose(x_b, x_s, rtol=0, atol=2e-4)
     assert np.allclose(c_b[:3], c_s[:3], rtol=0.02, atol=20.0)
     assert e_b == pytest.approx(e_s, rel=0.02)
+
+
+def test_ring_solve_is_the_cyclic_system(ti64):
+    """kernels.tire_dynamics.func_ring_solve against a dense solve of
+    ((1 + 2 a) I - a (S + S^T)) x = b, for weak and strong coupling."""
+    import taichi as ti
+
+    from terratire.kernels import tire_dynamics as kt
+
+    nm = 40
+    work = ti.Vector.field(3, float, 2 * nm)
+    scale = ti.field(float, ())
+
+    @ti.kernel
+    def solve(a: float):
+        ti.loop_config(serialize=True)
+        for _ in range(1):
+            scale[None] = kt.func_ring_solve(nm, nm, 2, a, work)
+
+    rng = np.random.default_rng(3)
+    S = np.roll(np.eye(nm), 1, axis=0)
+    for a in (1e-3, 0.4, 50.0):
+        b = rng.normal(size=(2 * nm, 3))
+        work.from_numpy(b)
+        solve(a)
+        got = work.to_numpy()
+        A = (1 + 2 * a) * np.eye(nm) - a * (S + S.T)
+        x = np.linalg.solve(A, b[nm:, 2])
+        assert np.allclose(scale[None] * got[nm:, 2], x, rtol=0, atol=1e-12 * np.abs(x).max())
+        assert np.array_equal(got[:nm], b[:nm]) and np.array_equal(got[nm:, :2], b[nm:, :2])   # nothing else
+
+
+def test_ring_implicit_step_conserves_momentum_and_holds_at_the_soil_limit(ti64, repo):
+    """The calibrated LTX (Nm = 100) in free flight, damped, at 0.95 of the limit on sandy
+    loam (7e-4 s: the ring's springs and damper no longer set it, issue 14): total momentum
+    (rim and nodes) is conserved by the ring's implicit step and its rim reaction, and the
+    ringing modes die out instead of growing."""
+    from terratire.engine.config import GroundContact
+    from terratire.engine.tire import stable_time_step
+
+    spec = ltx(repo)
+    tire = Tire(spec)
+    tire.gravity[None] = [0.0, 0.0, 0.0]
+    tire.place(height=2.0)
+    tire.V[None] = [0.3, 0.1, 0.5]
+    tire.W[None] = [0.0, 2.0, 0.0]
+    soil_like = GroundContact(stiffness_n_m=4722.8, damping_n_s_m=0.0)   # engine.simulation.soil_contact_ground
+    dt = 0.95 * stable_time_step(spec, soil_like)
+    assert dt > 6e-4
+
+    def momentum():
+        st = tire.state()
+        return tire.rim_mass * st["V"] + (tire.mass_np[:, None] * st["vel"]).sum(axis=0)
+
+    p0 = momentum()
+    e0 = tire.energy(dt, ground=False)["total_j"]
+    tire.step(400, dt, ground=False)
+    assert np.allclose(momentum(), p0, rtol=0, atol=1e-9 * np.abs(p0).max())
+    d = tire.deformations()
+    assert np.isfinite(d).all() and np.abs(d).max() < 0.01
+    assert tire.energy(dt, ground=False)["total_j"] < e0
