@@ -25,7 +25,8 @@ from terratire.engine.config import load_scenario, scenario_path
 
 SCENARIOS = ["plate_load", "rolling_ltx", "static_load_ltx", "multipass_rigid"]
 CORRUPTED = ["plate_load", "rolling_ltx"]           # the corruption tests run the CLI: two kinds keep them quick
-SETTINGS = dict(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+SETTINGS = dict(max_examples=20, deadline=None, database=None,        # no .hypothesis folder in the checkout
+                suppress_health_check=[HealthCheck.function_scoped_fixture])
 
 
 def _leaves(data, path=()):
@@ -113,7 +114,9 @@ def valid_overrides(draw, name):
             v = draw(st.integers(max(lo_i, -1000), min(hi_i, 1000)))
         else:
             v = draw(st.floats(-1e6 if lo is None else lo, 1e6 if hi is None else hi, exclude_min=lo_open,
-                               exclude_max=hi_open, allow_nan=False, allow_infinity=False))
+                               exclude_max=hi_open, allow_nan=False, allow_infinity=False,
+                               # after ti.init the process treats subnormals as zero (FTZ/DAZ): 5e-324 > 0 fails
+                               allow_subnormal=False))
         out.append(f"{key}={v!r}")
     return out
 

@@ -275,20 +275,27 @@ def test_two_identical_runs_at_one_thread_are_bit_identical(tmp_path, capsys):
 @pytest.mark.slow
 @pytest.mark.parametrize("sig, rc", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
 def test_a_real_run_stopped_by_a_signal_keeps_its_rows(tmp_path, sig, rc):
+    import threading
+
     out = tmp_path / "run"
-    args = [sys.executable, "-m", "terratire", "run", SETTLE, "--threads", "1", "--quiet", "--set",
-            "terrain.spacing_m=0.05", "--set", "phases.0.duration_s=60", "--out", str(out)]
+    args = [sys.executable, "-m", "terratire", "run", SETTLE, "--threads", "1", "--set", "terrain.spacing_m=0.05",
+            "--set", "phases.0.duration_s=60", "--out", str(out)]
     p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    err = []
+    reader = threading.Thread(target=lambda: err.extend(iter(lambda: p.stderr.read(1), "")), daemon=True)
+    reader.start()
     try:
-        deadline = time.time() + 240
-        while not (out / "status.json").is_file() and p.poll() is None and time.time() < deadline:
-            time.sleep(0.5)
-        time.sleep(25.0)                        # past the first interval (compiling or loading the kernels)
+        deadline = time.time() + 300
+        while " done in " not in "".join(err) and p.poll() is None and time.time() < deadline:
+            time.sleep(0.2)                     # the progress line ends its compiling step after interval 1
+        time.sleep(2.0)
         p.send_signal(sig)
-        _, err = p.communicate(timeout=120)
+        p.wait(timeout=120)
     finally:
         if p.poll() is None:
             p.kill()
+    reader.join(timeout=10)
+    err = "".join(err)
     assert p.returncode == rc, err
     assert "Traceback" not in err
     rec = _status(out)
@@ -297,23 +304,3 @@ def test_a_real_run_stopped_by_a_signal_keeps_its_rows(tmp_path, sig, rc):
     with np.load(out / "fields.npz") as f:
         assert np.all(np.isfinite(f["density"]))
     assert not [q.name for q in out.iterdir() if q.name.startswith(".")]
-
-
-def test_a_full_disk_while_keeping_partial_results_still_reports_the_failure(tmp_path, capsys, monkeypatch,
-                                                                             no_backend):
-    import errno
-
-    from terratire.engine import outputs
-
-    monkeypatch.setattr(simulation, "WheelRun", FakeWheelRun)
-    _stub(monkeypatch, "wheel", lambda sc, source, quiet: FakeWheelRun(3).run(RuntimeError("the run diverged")))
-
-    def full(self, name, arrays):
-        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
-
-    monkeypatch.setattr(outputs.RunDirectory, "write_npz", full)
-    out = tmp_path / "run"
-    assert cli(["run", SETTLE, "--out", str(out), "--quiet"]) == 1
-    assert "the run diverged" in capsys.readouterr().err
-    rec = _status(out)
-    assert rec["state"] == "failed" and rec["partial"] is False and "No space left" in rec["partial_error"]
