@@ -12,16 +12,21 @@
 A few seconds in all: modest max_examples, no deadline (the first load imports the models).
 """
 import math
+import tempfile
 from pathlib import Path
 
 import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from hypothesis.configuration import set_hypothesis_home_dir
 
 from terratire.cli import main as cli
 from terratire.engine import config
 from terratire.engine.config import load_scenario, scenario_path
+
+# hypothesis' caches (unicode data, constants) outside the checkout, not in a .hypothesis folder in it
+set_hypothesis_home_dir(Path(tempfile.gettempdir()) / "terratire-hypothesis")
 
 SCENARIOS = ["plate_load", "rolling_ltx", "static_load_ltx", "multipass_rigid"]
 CORRUPTED = ["plate_load", "rolling_ltx"]           # the corruption tests run the CLI: two kinds keep them quick
