@@ -39,7 +39,9 @@ RIGID_WHEEL_DT_S = 2e-4
 # the steady drawbar pull, torque and sinkage at 0.25, 0.5, 0.8 and 0.9 of the limit agree
 # within their spread over the averaging window (DP 230-240 N, sinkage 58.6-58.7 mm)
 DEFAULT_DT_FRACTION = 0.8
-CHECK_EVERY = 100          # terrain intervals between divergence checks
+# terrain intervals between reads of the error word (kernels.diagnostics ERROR_*), counted
+# over the whole run, and at the end of every phase: one 0-d copy per 25 intervals
+CHECK_EVERY = 25
 # "terrain": loads, stress and compaction in one launch (the run); separately when time_stages
 STAGES = ("tire_contact", "terrain", "loads", "stress", "compaction", "diagnostics")
 
@@ -65,10 +67,47 @@ def tire_time_step(sc: WheelScenario, source: str = "<scenario>") -> Dict:
         # a rigid wheel's own limit is long; resolve the passage of one node spacing
         # (arc / V) and the shear build-up in it instead: 2e-4 s is < 1/20 of it below 5 m/s
         default = min(default, RIGID_WHEEL_DT_S)
-    dt = sc.tire_dt_s if sc.tire_dt_s is not None else default
+    if sc.tire_dt_s is None:
+        # the default sub-step divides the terrain interval exactly (at most ``default``):
+        # with the implicit ring the LTX's default is ~6e-4 s, and rounding 2 ms / 6e-4 s to
+        # 3 sub-steps would update the soil every 1.75 ms instead of every 2 ms
+        n_sub = max(1, math.ceil(sc.coupling.terrain_dt_s / default - 1e-9))
+        dt = sc.coupling.terrain_dt_s / n_sub
+    else:
+        dt = sc.tire_dt_s
+        n_sub = max(1, int(round(sc.coupling.terrain_dt_s / dt)))
     refuse_dt_above_limit(source, "tire_dt_s", dt, sc.tire, limit)
-    n_sub = max(1, int(round(sc.coupling.terrain_dt_s / dt)))
     return {"dt": dt, "limit": limit, "n_sub": n_sub, "terrain_dt": n_sub * dt}
+
+
+class RunStopped(RuntimeError):
+    """A wheel run stopped by its error word (kernels.diagnostics.ERROR_*): exit 1, one line."""
+
+
+def health_message(word: int, node: int, t: float, value: float, run: "WheelRun") -> str:
+    """One line for the first error of a run's error word: what, when, where, the likely cause."""
+    who = "the rim" if node < 0 else f"tire node {node}"
+    dt = run.steps["dt"]
+    if word & kd.ERROR_NOT_FINITE:
+        what = (f"the run diverged at t = {t:.4f} s: the state of {who} is not finite or beyond 1e6 "
+                f"(value {value:.4g})")
+        cause = (f"reduce tire_dt_s below {dt:.3g} s or check the tire's elements, the soil and the drivers "
+                 f"for NaN, inf or negative values")
+    elif word & kd.ERROR_BELOW_GRID:
+        what = f"the run stopped at t = {t:.4f} s: {who} went below the grid's bottom (z = {value:.4g} m)"
+        cause = "the soil is too soft for the load or the grid too shallow: deepen terrain.depth_m or check the soil"
+    elif word & kd.ERROR_BURIED:
+        what = f"the run stopped at t = {t:.4f} s: {who} sank {-value:.4g} m, deeper than the tire's radius"
+        cause = "check the load and the soil's Bekker parameters"
+    elif word & kd.ERROR_OFF_GRID:
+        box = run.grid_box.to_numpy()
+        what = (f"the run stopped at t = {t:.4f} s: the wheel left the grid (axle x = {value:.4g} m; the grid "
+                f"spans x {box[0]:.4g} .. {box[1]:.4g} m, y {box[2]:.4g} .. {box[3]:.4g} m)")
+        cause = "lengthen terrain.length_m (or widen terrain.width_m), or shorten the phases"
+    else:
+        what = f"the run diverged at t = {t:.4f} s: the soil's energy is not finite"
+        cause = "check the soil's compression parameters"
+    return f"{what}; {cause}"
 
 
 class WheelRun:
@@ -108,6 +147,13 @@ class WheelRun:
         if sc.terrain_state:
             self.load_state(Path(sc.terrain_state), source)
         self.surface_work = ti.field(float, ())
+        # the error word the diagnostics kernel sets (kernels.diagnostics.ERROR_*) and the
+        # plan it checks the axle against
+        self.health = ti.Vector.field(4, float, ())
+        self.grid_box = ti.Vector.field(4, float, ())
+        x0, y0 = self.terrain.origin
+        self.grid_box[None] = [x0, x0 + sc.terrain.shape[0] * self.terrain.dx, y0,
+                               y0 + sc.terrain.shape[1] * self.terrain.dx]
         self.heading = ti.Matrix.field(3, 3, float, ())
         self._heading_of = None            # the driver set the heading field was written for
         self.zero_totals = ti.Vector.field(4, float, ())
@@ -199,17 +245,17 @@ class WheelRun:
         self._timed("diagnostics", kd.kernel_record_wheel, self.recorder.row, self.t, pass_index,
                     rolling_radius(drv, sc.tire), sc.tire.unloaded_radius_m + 0.1, 0.5 * sc.tire.width_m,
                     self.heading, self.tire.rigid, self.tire, self.contact, self.contact.law, tr,
-                    tr.totals if sc.coupling.terrain else self.zero_totals, self.one_soil, self.surface_work,
-                    self.recorder.buffer)
+                    tr.totals if sc.coupling.terrain else self.zero_totals, self.one_soil, self.grid_box,
+                    tr.base_z, sc.tire.unloaded_radius_m, self.surface_work, self.health, self.recorder.buffer)
         self.recorder.advance()
 
-    def check_finite(self) -> None:
-        """Raise (a run failure, exit 1) if the rim state is no longer finite: one scalar
-        copied to the host every CHECK_EVERY intervals, not every step."""
-        x = self.tire.X.to_numpy()
-        if not np.all(np.isfinite(x)):
-            raise RuntimeError(f"the run diverged at t = {self.t:.4f} s (rim position {x.tolist()}); "
-                               f"reduce tire_dt_s below {self.steps['dt']:.3g} s or check the soil and drivers")
+    def check_health(self) -> None:
+        """Raise RunStopped (a run failure, exit 1) if the diagnostics kernel set an error bit:
+        one 0-d copy every CHECK_EVERY intervals and at each phase's end, not every step.
+        The message names the first error's time, node and value and its likely cause."""
+        word, node, t, value = (float(v) for v in self.health.to_numpy())
+        if word != 0.0:
+            raise RunStopped(health_message(int(word), int(node), t, value, self))
 
     def snapshot(self, pass_index: int) -> None:
         n = self.tire.n_nodes
@@ -226,6 +272,7 @@ class WheelRun:
         wall0 = time.perf_counter()
         first_interval_s = None
         pass_ends = []
+        count = 0
         for p in range(sc.passes):
             self.place(sc.phases[0].drivers)
             t_pass = 0.0
@@ -238,13 +285,15 @@ class WheelRun:
                         # offline cache): timed apart so the steady rate can be reported
                         backend.sync()
                         first_interval_s = time.perf_counter() - wall0
-                    if n % CHECK_EVERY == CHECK_EVERY - 1:
-                        self.check_finite()
+                    count += 1
+                    if count % CHECK_EVERY == 0:
+                        self.check_health()
                     t_pass += self.steps["terrain_dt"]
                     while snaps and t_pass >= snaps[0]:
                         snaps.pop(0)
                         self.snapshot(p)
                     progress.advance(self.steps["terrain_dt"])
+                self.check_health()                 # every phase, however short
             snaps = sorted(sc.snapshot_times_s)
             pass_ends.append(self.t)
             self.pass_ruts.append(self.steady_track_rut())
@@ -340,6 +389,7 @@ class WheelRun:
         # the contact: node state, and the Bekker memory and surface of an untouched grid
         contact.reset_nodes()
         contact.normal_work_total.fill(0.0)
+        self.health.fill(0.0)
         contact.lowest.fill(0.0)
         contact.own_surface.fill(0.0)
         self.terrain.reset()
@@ -485,6 +535,7 @@ class Spindle:
             first = 0
         for _ in range(n):
             self.run.interval(0, self.drivers)
+        self.run.check_health()
         rows = self.run.recorder.buffer.to_numpy()[first:first + n].astype(np.float64)
         c = {name: i for i, name in enumerate(WHEEL_COLUMNS)}
         h = heading_frame(self.drivers)

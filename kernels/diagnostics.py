@@ -37,6 +37,33 @@ def kernel_record_plate(
             buffer_out[row, 3] += -surface_in[i, j] * mask_in[i, j] / mask_sum
 
 
+# bits of a wheel run's error word (kernel_record_wheel sets them, engine.simulation reads
+# them every few intervals and stops the run with the first one's time, node and value)
+ERROR_NOT_FINITE = 1        # a rim or node state NaN, inf, or beyond 1e6 m (m/s, rad/s)
+ERROR_BELOW_GRID = 2        # a node below the grid's bottom
+ERROR_BURIED = 4            # a node deeper below the undisturbed surface than the tire's radius
+ERROR_OFF_GRID = 8          # the axle outside the grid's plan
+ERROR_SOIL_NOT_FINITE = 16  # the soil's energy total NaN or inf
+ABSURD = 1e6
+
+
+@ti.func
+def func_absurd(x):
+    """True for NaN, inf and |x| > ABSURD (NaN fails every comparison)."""
+    return not (ti.abs(x) <= ABSURD)
+
+
+@ti.func
+def func_flag(health_io: ti.template(), bit, node, t, value):
+    """Set ``bit`` in the error word health_io[None][0]; the first error keeps its (node, t, value)."""
+    h = health_io[None]
+    if h[0] == 0.0:
+        health_io[None] = ti.Vector([ti.cast(bit, float), ti.cast(node, float), t, value])
+    else:
+        word = ti.cast(h[0], ti.i32) | bit
+        health_io[None][0] = ti.cast(word, float)
+
+
 WHEEL_COLUMNS = [
     "t_s", "pass", "x_m", "forward_speed_m_s", "omega_rad_s", "slip_ratio", "slip_angle_deg",
     "fx_n", "fy_n", "fz_n", "mx_nm", "my_nm", "mz_nm",
@@ -85,8 +112,10 @@ def kernel_record_wheel(
     # surface change of the last update)
     rigid: ti.template(), tire: ti.template(), soil: ti.template(), law: ti.template(), terrain: ti.template(),
     totals_in: ti.template(), grid_rut: ti.template(),
-    # Out:
-    surface_work_io: ti.template(), buffer_out: ti.template(),
+    # Checks: the grid's plan (x0, x1, y0, y1) and bottom z, the burial depth bound (m)
+    grid_box: ti.template(), grid_bottom: float, buried_depth: float,
+    # Out (health_io: 0-d vec4 error word, node (-1: the rim or the soil), t, value):
+    surface_work_io: ti.template(), health_io: ti.template(), buffer_out: ti.template(),
 ):
     """One row of WHEEL_COLUMNS: forces on the wheel in the heading frame, moments about the
     axle (my = driving torque = minus the soil's moment about the spin axis), sinkage below
@@ -96,7 +125,10 @@ def kernel_record_wheel(
     The surface work of the loads accumulates here: sum of F_z dH over the loads, with dH
     the surface change of each load's column in the last terrain update (zero without one).
     ``heading_in[None]`` is the heading frame (a field: a matrix argument costs ~0.15 ms
-    of Python per launch)."""
+    of Python per launch).
+
+    Health: the ERROR_* bits found in this interval's state go into ``health_io`` (a serial
+    pass over values this kernel reads anyway: no extra launch, no copy)."""
     nm, n_nodes = ti.static(tire.nm_kernel, tire.pos.shape[0])
     X, V, W, drive_frame, pos, f_contact = ti.static(tire.X, tire.V, tire.W, tire.drive_frame, tire.pos,
                                                      tire.f_contact)
@@ -106,6 +138,12 @@ def kernel_record_wheel(
     for _ in range(1):
         heading = heading_in[None]
         Xs, Vs, Ws = X[None], V[None], W[None]
+        for c in ti.static(range(3)):
+            if func_absurd(Xs[c]) or func_absurd(Vs[c]) or func_absurd(Ws[c]):
+                func_flag(health_io, ERROR_NOT_FINITE, -1, t, Xs[c] + Vs[c] + Ws[c])
+        if Xs[0] < grid_box[None][0] or Xs[0] > grid_box[None][1] or Xs[1] < grid_box[None][2] or \
+                Xs[1] > grid_box[None][3]:
+            func_flag(health_io, ERROR_OFF_GRID, -1, t, Xs[0])
         spin = ti.Vector([drive_frame[None][0, 1], drive_frame[None][1, 1], drive_frame[None][2, 1]])
         F = ti.Vector([0.0, 0.0, 0.0])
         M = ti.Vector([0.0, 0.0, 0.0])
@@ -122,6 +160,13 @@ def kernel_record_wheel(
             if ti.static(rigid):
                 plane = 2
             sink[plane] = ti.max(sink[plane], -pos[n][2])
+            z = pos[n][2]
+            if func_absurd(z) or func_absurd(pos[n][0]) or func_absurd(pos[n][1]):
+                func_flag(health_io, ERROR_NOT_FINITE, n, t, z)
+            elif z < grid_bottom:
+                func_flag(health_io, ERROR_BELOW_GRID, n, t, z)
+            elif -z > buried_depth:
+                func_flag(health_io, ERROR_BURIED, n, t, z)
             if soil.pressure[n] > 0.0:
                 n_contact += 1
                 p_max = ti.max(p_max, soil.pressure[n])
@@ -156,6 +201,8 @@ def kernel_record_wheel(
                                                                      prm.n, prm.k0, prm.a_u, prm.plastic, law)
                 rut_n += 1
         tot = totals_in[None]
+        if func_absurd(tot[1] * 1e-12):            # J: only NaN and inf are absurd here
+            func_flag(health_io, ERROR_SOIL_NOT_FINITE, -1, t, tot[1])
         vals = ti.Vector([t, ti.cast(pass_index, float), Xs[0], vx, omega, slip,
                           ti.atan2(vy, ti.max(ti.abs(vx), 1e-12)) * 180.0 / 3.141592653589793,
                           Fh[0], Fh[1], Fh[2], Mh[0], -M.dot(spin), Mh[2], sink[0], sink[1], sink[2],

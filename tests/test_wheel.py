@@ -205,6 +205,31 @@ def test_spindle_api_returns_the_soil_load(repo):
     assert 0 < forces[0] < forces[1] < forces[2]
 
 
+@pytest.mark.parametrize("where, words", [
+    ("off_grid", ("left the grid", "terrain.length_m")),
+    ("below_grid", ("below the grid's bottom", "terrain.depth_m")),
+])
+def test_the_error_word_stops_a_wheel_that_leaves_the_grid(repo, where, words):
+    """A co-simulation moves the hub where it likes: past the grid's end (phantom soil, which
+    gave 856 N of drawbar pull against 247 N on the grid) or through the grid's bottom. The
+    diagnostics kernel flags it and the run stops with one line naming time and cause."""
+    from terratire.engine import backend
+    from terratire.engine.config import load_scenario
+    from terratire.engine.simulation import RunStopped, Spindle
+
+    backend.init("cpu", 1, "f64")
+    sc, _ = load_scenario(repo / "configs/scenarios/bekker_rigid_wheel.yaml")
+    spindle = Spindle(sc)
+    spindle.advance([0.0, 0.0, 0.68], np.eye(3), [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], 0.01)      # fine
+    x, z = (sc.terrain.origin_m[0] + sc.terrain.length_m + 0.1, 0.68) if where == "off_grid" else (0.0, -0.2)
+    with pytest.raises(RunStopped) as err:
+        spindle.advance([x, 0.0, z], np.eye(3), [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], 0.01)
+    message = str(err.value)
+    assert "\n" not in message and "t = 0.0" in message
+    for w in words:
+        assert w in message
+
+
 def test_slip_ratio_definition_and_drive_frames():
     from terratire.engine.config import Drivers, TireSpec
     from terratire.engine.drivers import drive_frame, heading_frame, slip_ratio, spin_speed
@@ -224,19 +249,27 @@ def test_slip_ratio_definition_and_drive_frames():
 
 
 def test_a_diverged_run_fails_with_one_line(repo, tmp_path, capsys, monkeypatch):
+    """A blow-up in a phase far shorter than CHECK_EVERY intervals (the real setting, not
+    patched): the error word is read at every phase's end too, so it is caught there, with
+    its time, and the run keeps what it computed before, marked failed."""
     from terratire.engine import simulation
 
     original = simulation.WheelRun.interval
 
-    def poisoned(self, pass_index, drv):        # a blow-up after the first interval
+    def poisoned(self, pass_index, drv):        # a blow-up in the third interval of the roll
         original(self, pass_index, drv)
-        self.tire.X[None] = [float("nan")] * 3
+        if pass_index == 0 and abs(self.t - (self.sc.phases[0].duration_s + 3 * self.steps["terrain_dt"])) < 1e-9:
+            self.tire.X[None] = [float("nan")] * 3
 
     monkeypatch.setattr(simulation.WheelRun, "interval", poisoned)
-    monkeypatch.setattr(simulation, "CHECK_EVERY", 1)
-    rc = cli(["run", str(repo / "configs/scenarios/bekker_rigid_wheel.yaml"), "--quiet", "--out", str(tmp_path / "x")])
+    out = tmp_path / "x"
+    rc = cli(["run", str(repo / "configs/scenarios/bekker_rigid_wheel.yaml"), "--quiet", "--out", str(out),
+              "--set", "phases.1.duration_s=0.02"])
     err = capsys.readouterr().err.strip().splitlines()
-    assert rc == 1 and len(err) == 1 and "diverged at t = " in err[0] and "tire_dt_s" in err[0]
+    assert simulation.CHECK_EVERY > 0.02 / 2e-3
+    assert rc == 1 and len(err) == 1 and "diverged at t = " in err[0] and "tire_dt_s" in err[0], err
+    status = json.loads((out / "status.json").read_text())
+    assert status["state"] == "failed" and "the rim" in status["message"]
 
 
 @pytest.mark.slow
