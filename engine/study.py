@@ -392,6 +392,10 @@ def plan_vary(scenario: Union[str, Path], vary: List[Tuple[str, List]], override
     """The plan of ``terratire sweep SCENARIO --vary key=v1,v2 ... --set ...`` (the ``--set``
     strings applied as given, before the varied keys)."""
     source = str(scenario_path(scenario))
+    data = read_yaml(Path(source)) if Path(source).is_file() else None
+    if isinstance(data, dict) and "axes" in data:
+        raise ConfigError(f"{source}: --vary: this is a study file (it has axes): leave out --vary, or give a "
+                          f"scenario to vary")
     short = [k.split(".")[-1] for k, _ in vary]
     # two keys ending alike (phases.0.drivers.slip_ratio, drivers.slip_ratio) take their whole key as name
     names = [s if short.count(s) == 1 else re.sub(r"[^A-Za-z0-9_]", "_", k) for s, (k, _) in zip(short, vary)]
@@ -581,8 +585,10 @@ class Results:
             with open(path, newline="") as fh:
                 reader = csv.DictReader(fh)
                 if reader.fieldnames != self.columns:
-                    raise ConfigError(f"{path}: written by another study (columns {', '.join(reader.fieldnames or [])}"
-                                      f"; expected {', '.join(self.columns)}): give a new --out")
+                    theirs = list(reader.fieldnames or [])
+                    theirs = theirs[2:theirs.index(HEADLINES[0])] if HEADLINES[0] in theirs else theirs
+                    raise ConfigError(f"{path}: written by another study (its columns {', '.join(theirs)}; "
+                                      f"expected {', '.join(self._names())}): give a new --out")
                 for row in reader:
                     self.rows[row["point"]] = row
 
@@ -681,11 +687,22 @@ def cluster_client(scheduler: Optional[str], workers: int):
         except Exception as exc:
             raise ConfigError(f"--scheduler {scheduler}: cannot connect ({one_line(exc)}; expected the address "
                               f"of a running 'dask scheduler', e.g. tcp://HOST:8786)") from None
-    # a point that kills its worker (a crash, not an exception) is reported, not retried on the others
-    with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                               silence_logs=logging.ERROR)
-        client = Client(cluster)
+    # The worker processes inherit an ignored SIGINT, so that Ctrl-C in a terminal (sent to the
+    # whole process group) reaches the client alone, which stops the study and closes the
+    # cluster, instead of every worker dying with a traceback of its own.
+    import signal
+
+    main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
+    try:
+        # a point that kills its worker (a crash, not an exception) is reported, not retried on the others
+        with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                                   silence_logs=logging.ERROR)
+            client = Client(cluster)
+    finally:
+        if main:
+            signal.signal(signal.SIGINT, previous)
     return client, cluster
 
 
@@ -703,12 +720,13 @@ def _execute(plan: Plan, todo: List[Point], tasks: List[Dict],
         for point, task in zip(todo, tasks):
             futures[client.submit(run_point, task, key=f"terratire-{plan.name}-{point.name}-{time.time_ns()}",
                                   pure=False)] = point
-        for future in as_completed(futures):
-            point = futures[future]
+        for future in as_completed(list(futures)):
+            point = futures.pop(future)
             try:
                 result = future.result()
             except Exception as exc:            # the worker died (a crash, memory): the point fails
                 result = {"name": point.name, "status": "failed", "error": one_line(exc)}
+            future.release()                    # the workers drop the point's files now, not at the end
             yield point, result
     finally:
         for f in futures:
@@ -747,9 +765,10 @@ def run_study(plan: Plan, out: Path, workers: Optional[int] = None, threads: Opt
     client = cluster = None
     if todo and not serial:                  # connected before anything is written: a bad address writes nothing
         client, cluster = cluster_client(scheduler, min(workers, len(todo)))
+    finished = _execute(plan, todo, tasks, client)
     try:
         RunDirectory(out).write_yaml("study.yaml", plan.study)
-        for point, result in _execute(plan, todo, tasks, client):
+        for point, result in finished:
             if result["status"] == "ok":
                 write_point(out, result)
             results.add(point, result)
@@ -763,6 +782,7 @@ def run_study(plan: Plan, out: Path, workers: Optional[int] = None, threads: Opt
                  f"them; run the same command again to resume")
         raise
     finally:
+        finished.close()                  # cancels what is still queued, before the client goes
         if client is not None:
             client.close()
         if cluster is not None:
