@@ -137,6 +137,12 @@ def plot_study(out: Path) -> List[str]:
         (n for n in numeric if "slip_angle" in n), None) or (numeric[0] if numeric else varied[0])
     rd = RunDirectory(out)
     title = Path(out).name
+    try:                                  # the study's own name, when its study.yaml says
+        import yaml
+
+        title = yaml.safe_load((Path(out) / "study.yaml").read_text()).get("name") or title
+    except Exception:                     # no or a damaged study.yaml: the folder's name
+        pass
     rd.save_figure(figure_families(table, x, [n for n in varied if n != x], title), "sweep_curves.png")
     others = [n for n in numeric if n != x]
     if others:
@@ -227,7 +233,7 @@ def figure_risk(rows: List[Dict[str, str]], title: str):
     axes[0].bar(idx, rho, color="tab:brown")
     axes[0].set_ylabel("largest density\nincrease [kg/m^3]")
     axes[1].bar(idx, depth, color="tab:red")
-    axes[1].set_ylabel("depth of sigma_z / sigma_pc > 1.1 [mm]")
+    axes[1].set_ylabel("depth where\nsigma_z / sigma_pc > 1.1 [mm]")
     if len(rows) <= 60:
         axes[1].set_xticks(idx, names, rotation=90, fontsize=6)
     else:
