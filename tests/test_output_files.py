@@ -326,26 +326,33 @@ def test_sweep_default_folders_are_new_each_time(tmp_path):
 
 
 def test_sweep_reports_each_point_and_writes_into_a_new_default_folder(repo, tmp_path, monkeypatch):
+    import terratire.engine.study as study
     import terratire.engine.sweep as sweep
     from terratire.cli import build_parser
+    from terratire.engine import runner
 
     assert build_parser().parse_args(["sweep", "s.yaml", "--vary", "drivers.slip_ratio=0"]).out is None
     ran = []
 
-    def fake_point(task):                                  # the sweep's bookkeeping, not the physics
-        ran.append(task[2])
-        slip = float(task[1][0].split("=")[1])
-        return {h: slip for h in sweep.HEADLINES}, 1.5 + len(ran)
+    def fake_point(sc, source, resolved):                 # the sweep's bookkeeping, not the physics
+        slip = sc.phases[-1].drivers.slip_ratio
+        ran.append(slip)
+        return runner.Simulated(["t_s"], np.zeros((1, 1)), {}, {h: slip for h in sweep.HEADLINES}, 0.1, 0.01, 1), {
+            "start_s": 0.0, "reused": False}
 
-    monkeypatch.setattr(sweep, "_point", fake_point)
+    monkeypatch.setattr(study, "simulate_point", fake_point)
     monkeypatch.chdir(tmp_path)
     lines = []
     scenario = repo / "configs/scenarios/multipass_rigid.yaml"
-    res = sweep.run_sweep(scenario, sweep.parse_vary(["drivers.slip_ratio=0,0.2"]), progress=lines.append)
-    assert lines == ["point 1/2: drivers.slip_ratio=0: 2.5 s", "point 2/2: drivers.slip_ratio=0.2: 3.5 s"]
+    res = sweep.run_sweep(scenario, sweep.parse_vary(["drivers.slip_ratio=0,0.2"]), serial=True,
+                          progress=lines.append)
+    assert [re.sub(r"[0-9.]+ s .*", "T", line) for line in lines] == ["point 1/2 slip_ratio0: T",
+                                                                      "point 2/2 slip_ratio0.2: T"]
+    assert ran == [0.0, 0.2]
     assert res["dir"].parent == Path("runs") and res["dir"].name.startswith("sweep_")
-    assert (res["dir"] / "sweep.csv").is_file() and all(p.parent == res["dir"] for p in ran)
-    again = sweep.run_sweep(scenario, sweep.parse_vary(["drivers.slip_ratio=0"]), progress=lines.append)
+    assert (res["dir"] / "sweep.csv").is_file() and (res["dir"] / "slip_ratio0.2" / "summary.json").is_file()
+    again = sweep.run_sweep(scenario, sweep.parse_vary(["drivers.slip_ratio=0"]), serial=True,
+                            progress=lines.append)
     assert again["dir"] != res["dir"] and len(list(Path("runs").iterdir())) == 2
 
 
