@@ -315,39 +315,15 @@ def _validate_point(base: Union[str, Dict[str, Any]], study_file: Path, override
     return model, model.model_dump(mode="json"), str(study_file)
 
 
-def check_terrain_state(sc, source: str) -> None:
-    """A wheel scenario's ``terrain_state``: a readable npz (no pickles) whose arrays are finite
-    and whose density has the grid's shape; else a ConfigError naming the file."""
-    path = getattr(sc, "terrain_state", None)
-    if not path:
-        return
-    p = Path(path)
-    if not p.is_file():
-        raise ConfigError(f"{source}: terrain_state: file not found: {p} (expected a run's fields.npz)")
-    try:
-        with np.load(p, allow_pickle=False) as f:
-            arrays = {k: f[k] for k in f.files}
-    except Exception as exc:
-        raise ConfigError(f"{source}: terrain_state: {p} is not a readable npz ({type(exc).__name__}; expected "
-                          f"a run's fields.npz)") from None
-    shape = tuple(sc.terrain.shape)
-    if "density" not in arrays or arrays["density"].shape != shape:
-        raise ConfigError(f"{source}: terrain_state: {p} does not hold a density field of shape {shape} "
-                          f"(expected a fields.npz of the same grid)")
-    for k, a in arrays.items():
-        if a.dtype.kind in "fc" and not np.all(np.isfinite(a)):
-            raise ConfigError(f"{source}: terrain_state: {p}: {k} holds NaN or inf (expected finite values)")
-
-
 def check_point(sc, source: str) -> None:
-    """Everything a run refuses before it starts: the kind's check (the tire's sub-step limit)
-    and the terrain state."""
+    """Everything ``terratire run`` refuses before it starts, beyond the config models: the
+    kind's check (engine.checks: a wheel's sub-step and its limit, the phases against the
+    terrain interval, the path on the grid, the grid's memory, the ``terrain_state`` file)."""
     from .runner import KINDS
 
     kind = KINDS[sc.kind]
     if kind.check is not None:
         kind.check(sc, source)
-    check_terrain_state(sc, source)
 
 
 def plan_study(study: Study, study_file: Path, extra_overrides: Sequence[str] = (),

@@ -70,6 +70,8 @@ def rows_of(out: Path):
     (lambda d: d["axes"][0].update(values=[0.1, 1.5]), "study point slip_ratio1.5"),
     (lambda d: d["axes"].append({"key": "tire", "values": ["/../../x.yaml"]}), "unknown tire '/../../x.yaml'"),
     (lambda d: d.update(scenario="rolling_ltx_fast", set={"tire_dt_s": 1e-3}), "stability limit of tire michelin"),
+    (lambda d: d["set"].update({"terrain_state": "/nonexistent/fields.npz"}), "terrain_state"),
+    (lambda d: d["set"].update({"phases.1.duration_s": 30.0}), "study point slip_ratio0"),      # off the grid
 ])
 def test_bad_study_files_are_one_line_errors(repo, tmp_path, capsys, edit, needle):
     data = {"scenario": str(repo / "configs/scenarios/multipass_rigid.yaml"), "set": dict(TINY_SET),
