@@ -18,6 +18,7 @@ import yaml
 
 from terratire.cli import main as cli
 from terratire.engine import study as st
+from terratire.engine.config import ConfigError
 
 # a tiny wheel case: the rigid wheel on a 40 mm grid, 0.25 s; f64 at one thread compares bit for bit
 TINY_SET = {
@@ -449,3 +450,20 @@ def test_docs_studies_md_key_tables_match_the_models():
     assert st.docs_text(text) == text, "run python -m terratire.engine.study"
     for model in (st.Study, st.Axis, st.Range):
         assert all(f.description for f in model.model_fields.values())
+
+
+def test_an_inline_base_scenario_resolves_names_beside_the_study_file(repo, tmp_path):
+    scenario = yaml.safe_load((repo / "configs/scenarios/multipass_rigid.yaml").read_text())
+    shutil.copy(repo / "configs/tires/rigid_1372x305.yaml", tmp_path / "my_wheel.yaml")
+    scenario["tire"] = "my_wheel.yaml"                      # beside the study file, not the cwd
+    path = tmp_path / "inline.yaml"
+    path.write_text(yaml.safe_dump({"scenario": scenario, "set": TINY_SET,
+                                    "axes": [{"key": "soil", "values": ["sandy_loam_11", "clay_loam"]}]}))
+    plan = st.plan_study(*st.load_study(path))
+    assert [p.name for p in plan.points] == ["soilsandy_loam_11", "soilclay_loam"]
+    assert plan.points[1].resolved["soil"]["name"] == "clay_loam"
+    assert plan.points[0].resolved["tire"]["name"] == "rigid_1372x305"
+    scenario["terrain"]["spacing_m"] = -1.0
+    path.write_text(yaml.safe_dump({"scenario": scenario, "axes": [{"key": "passes", "values": [1]}]}))
+    with pytest.raises(ConfigError, match=r"inline.yaml: scenario: terrain.spacing_m"):
+        st.plan_study(*st.load_study(path))
