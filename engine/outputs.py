@@ -13,6 +13,7 @@ or failed run never leaves a half-written file and never clobbers a good one):
 """
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import json
@@ -40,6 +41,26 @@ def _atomic_bytes(path: Path, data: bytes) -> None:
         os.fchmod(fd, _file_mode())          # mkstemp makes 0600: others could not read the results
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+@contextlib.contextmanager
+def atomic_file(path: Path):
+    """A binary file handle on a temporary file beside ``path``, flushed to disk and renamed to
+    ``path`` when the block ends; removed instead if the block raises (a checkpoint's writer:
+    a crash or a signal while writing leaves the previous file whole)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        os.fchmod(fd, _file_mode())
+        with os.fdopen(fd, "wb") as fh:
+            yield fh
+            fh.flush()
+            os.fsync(fh.fileno())
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
@@ -191,13 +212,19 @@ class RunStatus:
     got, ``partial`` whether the time series and fields are those of an unfinished run.
     """
 
-    def __init__(self, run_dir: "RunDirectory", kind: str, scenario: str):
+    def __init__(self, run_dir: "RunDirectory", kind: str, scenario: str, resumed: Optional[Dict[str, Any]] = None):
+        """``resumed``: the earlier record of a run that ``terratire resume`` continues; its
+        ``started`` stays, and ``resumes`` lists each resume (UTC time, from sim_time_s)."""
         import time
 
         self.run_dir = run_dir
         self._t0 = time.perf_counter()
         self.record: Dict[str, Any] = {"state": "running", "kind": kind, "scenario": scenario, "pid": os.getpid(),
                                        "started": _now(), "ended": None}
+        if resumed is not None:
+            self.record["started"] = resumed.get("started") or self.record["started"]
+            self.record["resumes"] = list(resumed.get("resumes") or []) + [
+                {"at": _now(), "from_sim_time_s": resumed.get("resume_from_s")}]
         self._write()
 
     def _write(self) -> None:
@@ -291,6 +318,19 @@ class Recorder:
         if self.row:
             self._host.append(self.buffer.to_numpy()[: self.row].astype(np.float64))
             self.row = 0
+
+    def state(self) -> Dict[str, Any]:
+        """The rows so far, without flushing (a checkpoint must not change the run): the host
+        chunks as one array, and the device row index (the buffer is a field, checkpointed
+        with the others)."""
+        rows = np.concatenate(self._host, axis=0) if self._host else np.zeros((0, len(self.columns)))
+        return {"rows": rows, "row": int(self.row), "chunk": int(self.chunk)}
+
+    def restore(self, rows: np.ndarray, row: int) -> None:
+        """Back to :meth:`state`'s rows (with the buffer field restored separately)."""
+        rows = np.asarray(rows, dtype=np.float64).reshape(-1, len(self.columns))
+        self._host = [rows] if len(rows) else []
+        self.row = int(row)
 
     def table(self) -> np.ndarray:
         self.flush()

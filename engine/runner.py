@@ -65,6 +65,8 @@ class ScenarioKind:
         check: ``(scenario, source) -> None``: refuses bad input (a time step above its
             stability limit) before anything is written; None when there is nothing to check.
         vtk: the kind honours ``vtk: true`` (ParaView files of the soil and the tire).
+        checkpoints: the kind can checkpoint and resume (engine.checkpoint): its ``simulate``
+            then also takes ``checkpoint=`` (a Checkpointer) and ``resume=`` (the restored run).
     """
 
     name: str
@@ -73,6 +75,7 @@ class ScenarioKind:
     screen: Callable[[Dict], List[str]]
     check: Optional[Callable[[Any, str], Any]] = None
     vtk: bool = False
+    checkpoints: bool = False
 
 
 @dataclasses.dataclass
@@ -167,10 +170,14 @@ def _check_plate(sc, source: str) -> None:
     check_plate(sc, source)
 
 
-def _simulate_wheel(sc, source: str, quiet: bool) -> Simulated:
-    from .simulation import WHEEL_COLUMNS, run_wheel
+def _simulate_wheel(sc, source: str, quiet: bool, checkpoint=None, resume=None) -> Simulated:
+    """``checkpoint``: an engine.checkpoint.Checkpointer the run calls at its safe points;
+    ``resume``: a WheelRun of ``sc`` restored from a checkpoint (terratire resume) to continue."""
+    from .simulation import WHEEL_COLUMNS, WheelRun, run_wheel
 
-    res = run_wheel(sc, source, quiet=quiet)
+    sim = resume if resume is not None else WheelRun(sc, source, quiet)
+    sim.checkpointer = checkpoint
+    res = run_wheel(sc, source, quiet=quiet, sim=sim)
     extra = {"contact_snapshots.npz": snapshot_arrays(res["snapshots"])} if res["snapshots"] else {}
     return Simulated(list(WHEEL_COLUMNS), res["timeseries"], res["fields"], res["summary"], res["sim_time_s"],
                      res["wall_time_s"], res["n_steps"], res["first_interval"], extra)
@@ -202,7 +209,8 @@ def _screen_wheel(s: Dict) -> List[str]:
 KINDS: Dict[str, ScenarioKind] = {k.name: k for k in (
     ScenarioKind("plate_load", _simulate_plate, _plot_plate, _screen_plate, check=_check_plate),
     ScenarioKind("static_load", _simulate_static, _plot_static, _screen_static, check=_check_static),
-    ScenarioKind("wheel", _simulate_wheel, _plot_wheel, _screen_wheel, check=_check_wheel, vtk=True),
+    ScenarioKind("wheel", _simulate_wheel, _plot_wheel, _screen_wheel, check=_check_wheel, vtk=True,
+                 checkpoints=True),
 )}
 
 
@@ -279,9 +287,25 @@ def keep_partial(run_dir: RunDirectory, sc, exc: BaseException) -> Dict[str, Any
     return {"partial": True, "sim_time_s": sim.t, "rows": int(len(table))}
 
 
+def check_checkpoint_every(every: Optional[float], kind: str, source: str) -> None:
+    """``--checkpoint-every``: a finite number of seconds > 0, for a kind that checkpoints."""
+    import math
+
+    from .yaml_io import ConfigError
+
+    if every is None:
+        return
+    if not isinstance(every, (int, float)) or not math.isfinite(every) or every <= 0:
+        raise ConfigError(f"--checkpoint-every {every}: expected a finite number of seconds > 0")
+    if not KINDS[kind].checkpoints:
+        raise ConfigError(f"{source}: kind: {kind}: --checkpoint-every is for wheel runs (a {kind} run has no "
+                          f"checkpoints; expected kind: wheel)")
+
+
 def run_scenario(path, overrides: Optional[List[str]] = None, out: Optional[Path] = None,
                  quiet: bool = True, arch: Optional[str] = None, threads: Optional[int] = None,
-                 precision: Optional[str] = None, overwrite: Optional[bool] = None) -> RunResult:
+                 precision: Optional[str] = None, overwrite: Optional[bool] = None,
+                 checkpoint_every: Optional[float] = None) -> RunResult:
     """Run the scenario at ``path`` (a file, or a shipped scenario's name) and write its run directory.
 
     ``out`` is checked before anything is simulated (:func:`outputs.check_out_dir`): a file,
@@ -291,10 +315,15 @@ def run_scenario(path, overrides: Optional[List[str]] = None, out: Optional[Path
 
     The run directory holds ``status.json`` from the moment it is made (outputs.RunStatus):
     ``running``, then ``complete``, ``failed`` or ``interrupted``.  A wheel run that fails or
-    is interrupted keeps what it computed (:func:`keep_partial`) before the exception goes on."""
+    is interrupted keeps what it computed (:func:`keep_partial`) before the exception goes on.
+
+    ``checkpoint_every`` (s of wall time; wheel runs): write ``checkpoint.npz`` that often,
+    and when the run stops early (engine.checkpoint), so that :func:`resume_run` can
+    continue it; a run that completes removes its checkpoint."""
     source = str(scenario_path(path))
     sc, resolved = load_scenario(source, list(overrides or []) + backend_overrides(arch, threads, precision))
     kind = KINDS[sc.kind]
+    check_checkpoint_every(checkpoint_every, sc.kind, source)
     if kind.check is not None:          # refuse bad input (dt, grid, path, memory) before anything is written
         kind.check(sc, source)
     made, runs_existed = None, Path("runs").exists()
@@ -313,10 +342,29 @@ def run_scenario(path, overrides: Optional[List[str]] = None, out: Optional[Path
         clear_run_dir(out)
     run_dir = RunDirectory(out)
     status = RunStatus(run_dir, sc.kind, source)
+    return _simulate_and_write(run_dir, status, sc, kind, source, info, quiet, resolved, checkpoint_every)
+
+
+def _simulate_and_write(run_dir: RunDirectory, status: RunStatus, sc, kind: ScenarioKind, source: str, info,
+                        quiet: bool, resolved: Optional[Dict], checkpoint_every: Optional[float],
+                        resume=None) -> RunResult:
+    """The run's simulation and its files (``resolved``: config.yaml to write; None when it is
+    there already, on a resume); status.json says how it ended."""
+    extra: Dict[str, Any] = {}
+    checkpointer = None
+    if checkpoint_every is not None:
+        from .checkpoint import Checkpointer
+
+        checkpointer = extra["checkpoint"] = Checkpointer(run_dir.path, checkpoint_every, sc)
+    if resume is not None:
+        extra["resume"] = resume
     simulated = False
     try:
-        run_dir.write_yaml("config.yaml", resolved)
-        res = kind.simulate(sc, source, quiet)
+        if resolved is not None:
+            run_dir.write_yaml("config.yaml", resolved)
+        else:
+            run_dir.written.append("config.yaml")
+        res = kind.simulate(sc, source, quiet, **extra)
         simulated = True
         run_dir.write_csv("timeseries.csv", res.columns, res.timeseries)
         run_dir.write_npz("fields.npz", res.fields)
@@ -340,13 +388,101 @@ def run_scenario(path, overrides: Optional[List[str]] = None, out: Optional[Path
             kept = {"partial": False} if simulated else keep_partial(run_dir, sc, exc)
         except Exception as keep_exc:     # e.g. the disk that failed the run is full
             kept = {"partial": False, "partial_error": f"{type(keep_exc).__name__}: {keep_exc}"}
+        if checkpointer is not None:
+            kept["checkpoint"] = _checkpoint_record(checkpointer)
         try:
             status.finish(state, message=f"{where}: {message}", **kept)
         except Exception:
             pass
         raise
-    status.finish("complete", sim_time_s=res.sim_time_s, partial=False)
+    done = {}
+    if checkpointer is not None:          # a complete run needs no checkpoint (resume refuses it)
+        done["checkpoints_written"] = checkpointer.stats["count"]
+        checkpointer.remove()
+    status.finish("complete", sim_time_s=res.sim_time_s, partial=False, **done)
     return RunResult(run_dir.path, sc.kind, res.summary, meta, res.columns, res.timeseries, run_dir.written)
+
+
+def _checkpoint_record(ck) -> Dict[str, Any]:
+    """status.json's ``checkpoint``: the file, the simulated time it holds, its size and write time."""
+    from .checkpoint import CHECKPOINT_FILE
+
+    if not ck.path.is_file():
+        return {"file": None, "note": "no checkpoint was written (the run stopped before its first safe point "
+                                      "or its error word was set)"}
+    return {"file": CHECKPOINT_FILE, "sim_time_s": ck.stats["sim_time_s"], "bytes": ck.path.stat().st_size,
+            "write_s": ck.stats["write_s"], "written": ck.stats["count"]}
+
+
+def resume_run(run_dir, quiet: bool = True, checkpoint_every: Optional[float] = None) -> RunResult:
+    """Continue an interrupted or failed wheel run from its ``checkpoint.npz`` (``terratire resume``).
+
+    The run directory's ``config.yaml`` is the scenario; the checkpoint must be one of it: its
+    signature (the validated scenario, precision and threads included) and every field's
+    name, shape and dtype must match, or the resume is refused with one line
+    (ConfigError, exit 2), as it is for a complete run, a run still running or a folder
+    without a checkpoint.  The run then finishes writing its directory exactly as an
+    uninterrupted run would have (status complete, the checkpoint removed); at one CPU
+    thread its files equal the uninterrupted run's bit for bit.  ``checkpoint_every``: go
+    on checkpointing (default: the period of the interrupted run)."""
+    from .checkpoint import CHECKPOINT_FILE, first_difference, read_checkpoint, scenario_signature
+    from .outputs import read_status
+    from .yaml_io import ConfigError
+
+    run_dir = Path(run_dir)
+    if not run_dir.is_dir():
+        raise ConfigError(f"{run_dir}: not a folder (expected the run directory of an interrupted run)")
+    status_rec = read_status(run_dir)
+    if status_rec is not None and status_rec.get("state") == "complete":
+        raise ConfigError(f"{run_dir}: status.json: the run is complete (nothing to resume)")
+    if status_rec is not None and status_rec.get("state") == "running" and _alive(status_rec.get("pid")):
+        raise ConfigError(f"{run_dir}: status.json: the run is still running (pid {status_rec.get('pid')}; "
+                          f"expected an interrupted or failed run)")
+    ck_path = run_dir / CHECKPOINT_FILE
+    if not ck_path.is_file():
+        raise ConfigError(f"{run_dir}: {CHECKPOINT_FILE}: missing (expected a run made with "
+                          f"terratire run --checkpoint-every SECONDS that stopped after its first checkpoint)")
+    if not (run_dir / "config.yaml").is_file():
+        raise ConfigError(f"{run_dir}: config.yaml: missing (expected the run's resolved config)")
+    source = str(run_dir / "config.yaml")
+    sc, _ = load_scenario(source)
+    kind = KINDS[sc.kind]
+    if not kind.checkpoints:
+        raise ConfigError(f"{source}: kind: {sc.kind}: only wheel runs resume (expected kind: wheel)")
+    where = f"{run_dir}: {CHECKPOINT_FILE}"
+    arrays, host = read_checkpoint(ck_path, where)
+    diff = first_difference(host.get("signature", {}).get("scenario"), scenario_signature(sc)["scenario"])
+    if diff:
+        raise ConfigError(f"{source}: no longer the checkpoint's scenario: {diff} (expected the config the run "
+                          f"was started with)")
+    if kind.check is not None:
+        kind.check(sc, source)
+    every = checkpoint_every if checkpoint_every is not None else host.get("every_s")
+    check_checkpoint_every(every, sc.kind, source)
+    info = backend.init(sc.run.arch, sc.run.threads, sc.run.precision)
+    from .simulation import WheelRun
+
+    sim = WheelRun(sc, source, quiet)
+    sim.restore_state(arrays, host, where)          # a field of another shape: refused, nothing written
+    del arrays
+    rd = RunDirectory(run_dir)
+    status = RunStatus(rd, sc.kind, (status_rec or {}).get("scenario", source),
+                       resumed={**(status_rec or {}), "resume_from_s": host.get("t")})
+    return _simulate_and_write(rd, status, sc, kind, source, info, quiet, None, every, resume=sim)
+
+
+def _alive(pid) -> bool:
+    import os
+
+    if not isinstance(pid, int) or pid <= 0 or pid == os.getpid():
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 def _read_text(path: Path, run_dir: Path, what: str) -> str:

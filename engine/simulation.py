@@ -265,44 +265,155 @@ class WheelRun:
                                "tau": self.contact.tau.to_numpy()[:n].astype(np.float64)})
 
     def run(self) -> Dict:
+        """Every pass, phase and terrain interval; returns the time series and timings.
+
+        Resumable (engine.checkpoint): after :meth:`restore_state` the loop starts from the
+        checkpoint's :class:`~engine.checkpoint.Position` instead of the first pass, and
+        continues exactly as the interrupted run would have.  With a ``checkpointer``
+        attribute (an engine.checkpoint.Checkpointer, set by engine.runner) the loop calls
+        it at every safe point (the end of an interval, and of a pass), where it writes a
+        checkpoint once its wall-time period has elapsed; SIGINT and SIGTERM are then held
+        back to the next safe point, and a run stopped early (a signal, an error) writes one
+        more checkpoint of its last safe point, unless its error word is set."""
+        import contextlib
+
+        from .checkpoint import DeferSignals, Position
+
         sc = self.sc
+        start = getattr(self, "_resume_at", None) or Position(snaps=sorted(sc.snapshot_times_s))
+        self._resume_at = None
+        hook = getattr(self, "checkpointer", None)
         total = sum(ph.duration_s for ph in sc.phases) * sc.passes
-        progress = Progress(total_sim_s=total, quiet=self.quiet, label="wheel")
-        snaps = sorted(sc.snapshot_times_s)
-        wall0 = time.perf_counter()
-        first_interval_s = None
-        pass_ends = []
-        count = 0
-        for p in range(sc.passes):
-            self.place(sc.phases[0].drivers)
-            t_pass = 0.0
-            for ph in sc.phases:
-                apply_drivers(self.tire, ph.drivers)
-                for n in range(max(1, int(round(ph.duration_s / self.steps["terrain_dt"])))):
-                    self.interval(p, ph.drivers)
-                    if first_interval_s is None:
-                        # the first interval compiles every kernel (or loads it from Taichi's
-                        # offline cache): timed apart so the steady rate can be reported
-                        backend.sync()
-                        first_interval_s = time.perf_counter() - wall0
-                    count += 1
-                    if count % CHECK_EVERY == 0:
-                        self.check_health()
-                    t_pass += self.steps["terrain_dt"]
-                    while snaps and t_pass >= snaps[0]:
-                        snaps.pop(0)
-                        self.snapshot(p)
-                    progress.advance(self.steps["terrain_dt"])
-                self.check_health()                 # every phase, however short
-            snaps = sorted(sc.snapshot_times_s)
-            pass_ends.append(self.t)
-            self.pass_ruts.append(self.steady_track_rut())
+        progress = Progress(total_sim_s=max(total - self.t, 0.0), quiet=self.quiet, label="wheel")
+        snaps = list(start.snaps)
+        self._wall0 = wall0 = time.perf_counter() - start.wall_s
+        first_interval_s = start.first_interval_s
+        pass_ends = list(start.pass_ends)
+        count = start.count
+        self._at = start if hook is not None else None        # the last safe point (None: between them)
+        defer = DeferSignals() if hook is not None else None
+
+        def safe_point(pos: Position) -> None:
+            self._at = pos
+            if defer is not None:
+                defer.release()                  # a signal held back stops the run here
+            if hook is not None and hook.due():
+                hook.write(self)
+
+        try:
+            with defer if defer is not None else contextlib.nullcontext():
+                for p in range(start.pass_index, sc.passes):
+                    resumed = p == start.pass_index and start.inside
+                    if resumed:
+                        t_pass = start.t_pass
+                    else:
+                        self._at = None
+                        self.place(sc.phases[0].drivers)
+                        t_pass = 0.0
+                    for k, ph in enumerate(sc.phases):
+                        if resumed and k < start.phase_index:
+                            continue
+                        within = resumed and k == start.phase_index
+                        if not within:
+                            self._at = None
+                            apply_drivers(self.tire, ph.drivers)
+                        n_intervals = max(1, int(round(ph.duration_s / self.steps["terrain_dt"])))
+                        for n in range(start.interval if within else 0, n_intervals):
+                            self._at = None
+                            self.interval(p, ph.drivers)
+                            if first_interval_s is None:
+                                # the first interval compiles every kernel (or loads it from Taichi's
+                                # offline cache): timed apart so the steady rate can be reported
+                                backend.sync()
+                                first_interval_s = time.perf_counter() - wall0
+                            count += 1
+                            if count % CHECK_EVERY == 0:
+                                self.check_health()
+                            t_pass += self.steps["terrain_dt"]
+                            while snaps and t_pass >= snaps[0]:
+                                snaps.pop(0)
+                                self.snapshot(p)
+                            progress.advance(self.steps["terrain_dt"])
+                            if hook is not None:
+                                safe_point(Position(p, k, n + 1, True, t_pass, list(snaps), count, list(pass_ends),
+                                                    time.perf_counter() - wall0, first_interval_s))
+                        self.check_health()                 # every phase, however short
+                    self._at = None
+                    snaps = sorted(sc.snapshot_times_s)
+                    pass_ends.append(self.t)
+                    self.pass_ruts.append(self.steady_track_rut())
+                    if hook is not None:
+                        safe_point(Position(p + 1, 0, 0, False, 0.0, list(snaps), count, list(pass_ends),
+                                            time.perf_counter() - wall0, first_interval_s))
+        except BaseException as exc:
+            if hook is not None and self._at is not None and not isinstance(exc, RunStopped):
+                try:                 # the last safe point's state: Ctrl-C loses nothing since it
+                    hook.write(self, reason="interrupted" if isinstance(exc, KeyboardInterrupt) else "failed")
+                except Exception:    # e.g. the disk is full: the periodic checkpoint stays
+                    pass
+            progress.close()
+            raise
         backend.sync()
         wall = time.perf_counter() - wall0
         progress.close()
         table = self.recorder.table()
         return {"timeseries": table, "pass_ends": pass_ends, "sim_time_s": self.t, "wall_time_s": wall,
                 "first_interval": (first_interval_s, self.steps["terrain_dt"]), "stage_s": dict(self.stage_s)}
+
+    # ------------------------------------------------------------------ checkpoints (engine.checkpoint)
+    def state_fields(self) -> Dict[str, "ti.Field"]:
+        """Every Taichi field of this run's state (engine.checkpoint.state_fields): the
+        terrain's, the contact's, the tire's and the run's own (recorder buffer included)."""
+        from .checkpoint import state_fields
+
+        return state_fields([("terrain", self.terrain), ("contact", self.contact), ("tire", self.tire),
+                             ("run", self)])
+
+    def checkpoint_state(self) -> Tuple[Dict[str, np.ndarray], Dict]:
+        """(arrays, host record) of the run at its last safe point (see :meth:`run`), for
+        engine.checkpoint.write_checkpoint; reads the device, changes nothing."""
+        from .checkpoint import FIELD, ROWS, SNAP, Position, field_arrays
+
+        pos = getattr(self, "_at", None)
+        if pos is None:
+            raise RuntimeError("checkpoint_state: the run is not at a safe point (the end of an interval)")
+        arrays: Dict[str, np.ndarray] = {}
+        for name, fld in self.state_fields().items():
+            arrays.update(field_arrays(name, fld))
+        rec = self.recorder.state()
+        arrays[ROWS] = rec.pop("rows")
+        for k, snap in enumerate(self.snapshots):
+            for key, value in snap.items():
+                arrays[f"{SNAP}{k}/{key}"] = np.asarray(value)
+        host = {"t": self.t, "position": pos.record(), "pass_ruts": list(self.pass_ruts),
+                "snapshots": len(self.snapshots), "snapshot_keys": [list(s) for s in self.snapshots],
+                "recorder": rec, "stage_s": dict(self.stage_s),
+                "terrain_decay_dt": self.terrain._decay_dt, "fields": len([k for k in arrays if k.startswith(FIELD)])}
+        assert isinstance(pos, Position)
+        return arrays, host
+
+    def restore_state(self, arrays: Dict[str, np.ndarray], host: Dict, where: str = "checkpoint") -> None:
+        """Put this run (built for the checkpoint's scenario) into the checkpoint's state, so
+        that :meth:`run` continues from its position; a checkpoint whose fields differ in
+        name, shape or dtype from this run's is a one-line ConfigError (nothing changed)."""
+        from .checkpoint import ROWS, SNAP, Position, check_fields, restore_fields
+
+        fields = self.state_fields()
+        check_fields(fields, arrays, where)
+        if host["recorder"]["chunk"] != self.recorder.chunk:
+            raise ConfigError(f"{where}: recorder chunk {host['recorder']['chunk']} where this config makes "
+                              f"{self.recorder.chunk} rows (expected a checkpoint of this run)")
+        restore_fields(fields, arrays, where)
+        self.recorder.restore(arrays[ROWS], host["recorder"]["row"])
+        self.snapshots = [{key: (arrays[f"{SNAP}{k}/{key}"] if arrays[f"{SNAP}{k}/{key}"].ndim else
+                                 arrays[f"{SNAP}{k}/{key}"].item()) for key in keys}
+                          for k, keys in enumerate(host["snapshot_keys"])]
+        self.pass_ruts = list(host["pass_ruts"])
+        self.t = float(host["t"])
+        self.stage_s = {k: float(host["stage_s"].get(k, 0.0)) for k in STAGES}
+        self.terrain._decay_dt = host["terrain_decay_dt"]
+        self._heading_of = None              # the heading field is restored; rewritten (same values) on use
+        self._resume_at = Position(**host["position"])
 
     def steady_track(self) -> Optional[Tuple[float, float]]:
         """(x_from, x_to): the track the axle crossed in this pass's steady window, as the soil
@@ -394,9 +505,11 @@ class WheelRun:
         contact.own_surface.fill(0.0)
         self.terrain.reset()
         # what Terrain.reset leaves as the last run left it (the load list past its count, the
-        # loads' box, the decay cache): written before they are read, cleared all the same so
-        # that the state is a new run's field for field (tests/test_study.py)
-        for name in ("load_xy", "load_force", "load_axis", "load_half", "bbox", "decay"):
+        # loads' box, the decay caches, the fast update's band heights, recomputed when stale):
+        # written before they are read, cleared all the same so that the state is a new run's
+        # field for field (tests/test_study.py)
+        for name in ("load_xy", "load_force", "load_axis", "load_half", "bbox", "decay", "fast_decay",
+                     "band_height"):
             if getattr(self.terrain, name, None) is not None:
                 getattr(self.terrain, name).fill(0)
         self.terrain._decay_dt = None

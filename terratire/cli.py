@@ -19,7 +19,11 @@ EXAMPLES = {
   terratire run rolling_ltx                 # a shipped scenario by name, from any folder
   terratire run configs/scenarios/plate_load.yaml --precision f32 --threads 2 --out runs/plate
   terratire run configs/scenarios/plate_load.yaml --set load.peak_pressures_pa=[50e3,100e3] \\
-      --set terrain.spacing_m=0.02 --set soil.layers.0.froehlich_nu=4""",
+      --set terrain.spacing_m=0.02 --set soil.layers.0.froehlich_nu=4
+  terratire run rolling_ltx --checkpoint-every 60 --out runs/ltx   # then, after Ctrl-C: terratire resume runs/ltx""",
+    "resume": """examples:
+  terratire resume runs/ltx                 # continue an interrupted or failed run from its checkpoint.npz
+  terratire resume runs/ltx --checkpoint-every 300 --quiet""",
     "plot": """examples:
   terratire plot runs/plate
   terratire plot runs/rolling --vtk       # also soil.vti, tire_NNNN.vtp and tire.pvd for ParaView""",
@@ -106,6 +110,20 @@ def build_parser() -> argparse.ArgumentParser:
     _common_run_flags(p)
     p.add_argument("--overwrite", action="store_true",
                    help="clear an existing run directory given as --out (otherwise a non-empty --out is refused)")
+    p.add_argument("--checkpoint-every", type=float, metavar="SECONDS",
+                   help="wheel runs: write the whole run state to RUN_DIR/checkpoint.npz every SECONDS of wall "
+                        "time and when the run stops early (Ctrl-C, SIGTERM, a failure), for terratire resume")
+
+    p = sub.add_parser("resume", help="continue an interrupted or failed run from its checkpoint",
+                       description="Continue a wheel run that was interrupted (Ctrl-C, SIGTERM, killed) or failed, "
+                                   "from the checkpoint.npz that --checkpoint-every wrote, with the run directory's "
+                                   "config.yaml, and finish writing its files as an uninterrupted run would. At one "
+                                   "CPU thread the result equals an uninterrupted run bit for bit.",
+                       epilog=EXAMPLES["resume"], formatter_class=fmt)
+    p.add_argument("run_dir", type=Path, help="the run directory (holds config.yaml, status.json, checkpoint.npz)")
+    p.add_argument("--checkpoint-every", type=float, metavar="SECONDS",
+                   help="go on checkpointing this often (default: the interrupted run's period)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar or summary screen")
 
     p = sub.add_parser("plot", help="redraw the figures of a run directory",
                        description="Redraw every figure of a finished run from its files.",
@@ -337,8 +355,22 @@ def cmd_validate(args) -> int:
 def cmd_run(args) -> int:
     from .engine.runner import run_scenario
 
+    if args.checkpoint_every is not None:
+        finite_positive("--checkpoint-every", [args.checkpoint_every])
     res = run_scenario(args.scenario, args.overrides, args.out, quiet=args.quiet, arch=args.arch,
-                       threads=args.threads, precision=args.precision, overwrite=args.overwrite)
+                       threads=args.threads, precision=args.precision, overwrite=args.overwrite,
+                       checkpoint_every=args.checkpoint_every)
+    if not args.quiet:
+        print(summary_screen(res))
+    return 0
+
+
+def cmd_resume(args) -> int:
+    from .engine.runner import resume_run
+
+    if args.checkpoint_every is not None:
+        finite_positive("--checkpoint-every", [args.checkpoint_every])
+    res = resume_run(args.run_dir, quiet=args.quiet, checkpoint_every=args.checkpoint_every)
     if not args.quiet:
         print(summary_screen(res))
     return 0
@@ -461,7 +493,7 @@ def check_threads(args) -> None:
             raise BadInput(f"--threads {t}: expected an integer >= 1 (leave it out to use all cores)")
 
 
-COMMANDS = {"run": cmd_run, "plot": cmd_plot, "info": cmd_info, "bench": cmd_bench, "validate": cmd_validate,
+COMMANDS = {"run": cmd_run, "resume": cmd_resume, "plot": cmd_plot, "info": cmd_info, "bench": cmd_bench, "validate": cmd_validate,
             "calibrate": cmd_calibrate, "calibrate-soil": cmd_calibrate_soil, "sweep": cmd_sweep}
 
 
