@@ -493,7 +493,7 @@ def run_point(task: Dict[str, Any]) -> Dict[str, Any]:
 
 def _run_point(task: Dict[str, Any]) -> Dict[str, Any]:
     from . import runner
-    from .outputs import RunDirectory, meta_record
+    from .outputs import RunDirectory, RunStatus, meta_record
 
     t0 = time.perf_counter()
     out = {"name": task["name"], "worker": f"{socket.gethostname()}:{os.getpid()}", "status": "failed"}
@@ -512,6 +512,7 @@ def _run_point(task: Dict[str, Any]) -> Dict[str, Any]:
         t_write = time.perf_counter()
         with tempfile.TemporaryDirectory(prefix="terratire-point-") as tmp:
             rd = RunDirectory(tmp)
+            status = RunStatus(rd, sc.kind, source)
             rd.write_yaml("config.yaml", resolved)
             rd.write_csv("timeseries.csv", res.columns, res.timeseries)
             rd.write_npz("fields.npz", res.fields)
@@ -521,6 +522,7 @@ def _run_point(task: Dict[str, Any]) -> Dict[str, Any]:
             if sc.figures:
                 runner.KINDS[sc.kind].plot(rd, res.summary, res.columns, res.timeseries, res.fields, res.extra_npz)
             rd.write_json("summary.json", res.summary)
+            status.finish("complete", sim_time_s=res.sim_time_s, partial=False, study_point=task["name"])
             out["files"] = {n: (Path(tmp) / n).read_bytes() for n in dict.fromkeys(rd.written)}
         out.update(status="ok", summary={h: res.summary.get(SUMMARY_KEYS[h]) for h in HEADLINES},
                    risk=compaction_risk(res.fields), start_s=t_backend + how["start_s"],
@@ -604,15 +606,15 @@ def read_results(path: Path) -> List[Dict[str, str]]:
 
 
 def write_point(out_dir: Path, result: Dict[str, Any]) -> None:
-    """A finished point's files into ``out_dir/<point>/``, summary.json last (it marks the
-    directory complete)."""
+    """A finished point's files into ``out_dir/<point>/``, summary.json and then status.json
+    last (they mark the directory complete)."""
     from .outputs import _atomic_bytes
 
     files = result.get("files") or {}
     d = out_dir / result["name"]
     if d.resolve().parent != out_dir.resolve():          # never outside the study folder
         raise ConfigError(f"point {result['name']!r}: not a folder name below {out_dir}")
-    for name in sorted(files, key=lambda n: n == "summary.json"):
+    for name in sorted(files, key=lambda n: (n == "status.json", n == "summary.json")):
         _atomic_bytes(d / name, files[name])
 
 

@@ -166,6 +166,8 @@ def test_results_come_as_points_finish_failures_are_recorded_and_reruns_resume(r
     assert rows[2]["error"] == "RuntimeError: the run diverged at t = 0.1230 s (stand-in, slip 0.2)"
     assert (out / "slip_ratio0.1" / "summary.json").is_file() and not (out / "slip_ratio0.2").exists()
     assert json.loads((out / "slip_ratio0.3" / "meta.json").read_text())["study_point"] == "slip_ratio0.3"
+    status = json.loads((out / "slip_ratio0.3" / "status.json").read_text())
+    assert status["state"] == "complete" and status["study_point"] == "slip_ratio0.3"
     assert (out / "sweep_curves.png").stat().st_size > 10_000
     # the same study again: nothing runs; --retry-failed runs the failed point alone
     calls.clear()
