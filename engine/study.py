@@ -147,6 +147,10 @@ class Study(Strict):
                                                     "names (and repeat) is true, e.g. 'slip_ratio <= 0.4 or "
                                                     "vertical_load_n == 4000'")
     point_figures: bool = Field(False, description="each point's run directory gets its figures too")
+    point_fields: bool = Field(True, description="each point's run directory gets fields.npz (the soil's final "
+                                                 "fields: about half a point's wall time on short runs of the "
+                                                 "reference grid); false leaves it out, the compaction-risk "
+                                                 "columns are still computed")
 
     @model_validator(mode="after")
     def _names(self):
@@ -258,6 +262,7 @@ class Plan:
         points: the points, in the order of the axes' product.
         study: the study record written to ``study.yaml`` in the output folder.
         point_figures: each point draws its own figures.
+        point_fields: each point writes fields.npz.
     """
 
     name: str
@@ -267,6 +272,7 @@ class Plan:
     study: Dict[str, Any]
     point_figures: bool = False
     repeats: int = 1
+    point_fields: bool = True
 
     @property
     def names(self) -> List[str]:
@@ -361,7 +367,8 @@ def plan_study(study: Study, study_file: Path, extra_overrides: Sequence[str] = 
     record = {"name": name or study.name or study_file.stem, "source": str(study_file),
               **study.model_dump(mode="json", exclude_none=True),
               "overrides": list(extra_overrides)}
-    return Plan(record["name"], str(study_file), keys, points, record, study.point_figures, study.repeats)
+    return Plan(record["name"], str(study_file), keys, points, record, study.point_figures, study.repeats,
+                study.point_fields)
 
 
 def plan_vary(scenario: Union[str, Path], vary: List[Tuple[str, List]], overrides: Sequence[str] = ()) -> Plan:
@@ -515,7 +522,8 @@ def _run_point(task: Dict[str, Any]) -> Dict[str, Any]:
             status = RunStatus(rd, sc.kind, source)
             rd.write_yaml("config.yaml", resolved)
             rd.write_csv("timeseries.csv", res.columns, res.timeseries)
-            rd.write_npz("fields.npz", res.fields)
+            if task.get("fields", True):
+                rd.write_npz("fields.npz", res.fields)
             for name, arrays in res.extra_npz.items():
                 rd.write_npz(name, arrays)
             rd.write_json("meta.json", meta)
@@ -736,7 +744,7 @@ def run_study(plan: Plan, out: Path, workers: Optional[int] = None, threads: Opt
         if threads is not None or resolved["run"].get("threads") is None:
             # one thread per point on a cluster (workers x threads = cores); all cores in this process
             resolved["run"]["threads"] = int(threads or (os.cpu_count() if serial else 1))
-        tasks.append({"name": p.name, "resolved": resolved, "source": p.source})
+        tasks.append({"name": p.name, "resolved": resolved, "source": p.source, "fields": plan.point_fields})
     workers = workers or default_workers(threads)
     done = 0
     t0 = time.perf_counter()

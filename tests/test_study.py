@@ -166,6 +166,7 @@ def test_results_come_as_points_finish_failures_are_recorded_and_reruns_resume(r
     assert rows[2]["error"] == "RuntimeError: the run diverged at t = 0.1230 s (stand-in, slip 0.2)"
     assert (out / "slip_ratio0.1" / "summary.json").is_file() and not (out / "slip_ratio0.2").exists()
     assert json.loads((out / "slip_ratio0.3" / "meta.json").read_text())["study_point"] == "slip_ratio0.3"
+    assert (out / "slip_ratio0.3" / "fields.npz").is_file()
     status = json.loads((out / "slip_ratio0.3" / "status.json").read_text())
     assert status["state"] == "complete" and status["study_point"] == "slip_ratio0.3"
     assert (out / "sweep_curves.png").stat().st_size > 10_000
@@ -185,6 +186,16 @@ def test_results_come_as_points_finish_failures_are_recorded_and_reruns_resume(r
     other = write_study(tmp_path / "other.yaml", repo, [{"key": "drivers.vertical_load_n", "values": [2000]}])
     assert cli(["sweep", str(other), "--serial", "--out", str(out)]) == 2
     assert "written by another study" in capsys.readouterr().err
+
+
+def test_point_fields_false_leaves_fields_npz_out(repo, tmp_path, monkeypatch):
+    calls = []
+    monkeypatch.setattr(st, "simulate_point", stand_in_factory(calls))
+    path = write_study(tmp_path / "nofields.yaml", repo, [{"key": "drivers.slip_ratio", "values": [0.0, 0.1]}],
+                       point_fields=False)
+    assert cli(["sweep", str(path), "--serial", "--out", str(tmp_path / "out")]) == 0
+    assert (tmp_path / "out" / "slip_ratio0.1" / "summary.json").is_file()
+    assert not (tmp_path / "out" / "slip_ratio0.1" / "fields.npz").exists()
 
 
 def test_an_interrupted_study_leaves_a_whole_results_csv_and_resumes(repo, tmp_path, monkeypatch, capsys):
