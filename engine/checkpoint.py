@@ -200,13 +200,30 @@ def check_fields(fields: Dict[str, Any], arrays: Dict[str, np.ndarray], where: s
         raise ConfigError(f"{where}: holds field {sorted(extra)[0]} that this config and code do not build "
                           f"(expected a checkpoint of this run, made by this version)")
     for name, fld in fields.items():
-        for key, want in field_arrays(name, fld).items():
+        for key, (shape, dtype) in field_layout(FIELD + name, fld).items():
             got = arrays.get(key)
-            if got is None or got.shape != want.shape or got.dtype != want.dtype:
+            if got is None or tuple(got.shape) != shape or got.dtype != dtype:
                 have = f"{got.dtype} {tuple(got.shape)}" if got is not None else "absent"
                 raise ConfigError(f"{where}: field {key[len(FIELD):]} is {have} where this config builds "
-                                  f"{want.dtype} {tuple(want.shape)} (expected a checkpoint of this run's grid, "
-                                  f"tire and precision)")
+                                  f"{dtype} {shape} (expected a checkpoint of this run's grid, tire and precision)")
+
+
+def field_layout(key: str, fld) -> Dict[str, Tuple[Tuple[int, ...], np.dtype]]:
+    """``{npz key: (shape, dtype)}`` of the arrays :func:`field_arrays` makes of ``fld``, from
+    the field's own description (no copy: every first to_numpy of a field is a kernel)."""
+    from taichi.lang.matrix import MatrixField
+    from taichi.lang.util import to_numpy_type
+
+    members = getattr(fld, "field_dict", None)
+    if isinstance(members, dict):
+        out = {}
+        for k, sub in members.items():
+            out.update(field_layout(f"{key}:{k}", sub))
+        return out
+    shape = tuple(fld.shape)
+    if isinstance(fld, MatrixField):
+        shape += (fld.n,) if fld.ndim == 1 else (fld.n, fld.m)
+    return {key: (shape, np.dtype(to_numpy_type(fld.dtype)))}
 
 
 # --------------------------------------------------------------------------- the signature

@@ -187,15 +187,16 @@ def _same_results(a, b):
         assert x["t_s"] == y["t_s"] and x["pressure"].tobytes() == y["pressure"].tobytes()
 
 
-def test_a_run_stopped_after_n_intervals_resumes_bit_for_bit(tmp_path):
-    """In process, f64, one thread: the reference; a checkpointing run (periodic checkpoints after
+@pytest.mark.parametrize("precision", ["f64", pytest.param("f32", marks=pytest.mark.slow)])
+def test_a_run_stopped_after_n_intervals_resumes_bit_for_bit(tmp_path, precision):
+    """In process, one thread (f64; f32 in the slow tier): the reference; a checkpointing run (periodic checkpoints after
     intervals 20, 40 and 51) stopped by an exception inside interval 52, in the second pass; a run stopped by Ctrl-C at the safe
     point after interval 13 (the exit checkpoint); each resumed from its checkpoint into the
     same WheelRun, rewound, and compared with the reference bit for bit."""
     from terratire.engine import backend
 
-    sc, _ = load_scenario("multipass_rigid", SMALL)
-    backend.init("cpu", 1, "f64")
+    sc, _ = load_scenario("multipass_rigid", SMALL + [f"run.precision={precision}"])
+    backend.init("cpu", 1, precision)
     sim = simulation.WheelRun(sc)
     ref = simulation.run_wheel(sc, sim=sim)
     ref = dict(ref, timeseries=ref["timeseries"].copy(), snapshots=list(ref["snapshots"]))
@@ -238,3 +239,101 @@ def test_a_run_stopped_after_n_intervals_resumes_bit_for_bit(tmp_path):
     host, res = stopped_then_resumed("safe point", 1e9, tmp_path / "b")
     assert host["reason"] == "interrupted" and host["position"]["count"] == 13
     _same_results(ref, res)
+
+
+# --------------------------------------------------------------------------- real runs (slow)
+# about 10 s of simulated rolling (two passes of 5 s at 0.2 m/s), about 8 s of wall time
+LONG = [a for o in ["passes=2", "phases.0.duration_s=0.02", "phases.1.duration_s=5.0",
+                    "phases.1.drivers.forward_speed_m_s=0.2", "terrain.spacing_m=0.05", "terrain.cells_per_column=10",
+                    "snapshot_times_s=[2.0]", "steady_window_s=1.0", "figures=false", "vtk=false"]
+        for a in ("--set", o)] + ["--threads", "1", "--precision", "f64"]
+
+
+def _terratire(*args, **kw):
+    return subprocess.Popen([sys.executable, "-m", "terratire", *args], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, **kw)
+
+
+def _same_run_dirs(a, b):
+    assert (a / "timeseries.csv").read_bytes() == (b / "timeseries.csv").read_bytes()
+    for name in ("fields.npz", "contact_snapshots.npz"):
+        with np.load(a / name) as fa, np.load(b / name) as fb:
+            assert fa.files == fb.files, name
+            for k in fa.files:
+                assert fa[k].dtype == fb[k].dtype and fa[k].tobytes() == fb[k].tobytes(), (name, k)
+    sa, sb = (json.loads((d / "summary.json").read_text()) for d in (a, b))
+    sa.pop("stage_time_s"), sb.pop("stage_time_s")
+    assert sa == sb
+    ma, mb = (json.loads((d / "meta.json").read_text()) for d in (a, b))
+    assert ma["sim_time_s"] == mb["sim_time_s"] and ma["steps"] == mb["steps"]
+    assert sorted(p.name for p in a.iterdir()) == sorted(p.name for p in b.iterdir())
+
+
+@pytest.mark.slow
+def test_a_run_killed_by_sigterm_resumes_bit_for_bit(tmp_path):
+    """terratire run --checkpoint-every 1, SIGTERM once its first checkpoint is on disk (exit 143,
+    interrupted, the exit checkpoint written), terratire resume (exit 0, complete), against an
+    uninterrupted run: timeseries.csv, fields.npz, contact_snapshots.npz and summary.json equal
+    bit for bit (CPU, f64, one thread)."""
+    ref, out = tmp_path / "ref", tmp_path / "run"
+    p = _terratire("run", "multipass_rigid", *LONG, "--quiet", "--out", str(ref))
+    assert p.wait(timeout=600) == 0, p.stderr.read()
+    p = _terratire("run", "multipass_rigid", *LONG, "--checkpoint-every", "1", "--out", str(out))
+    try:
+        deadline = time.time() + 300
+        while not (out / ck.CHECKPOINT_FILE).is_file() and p.poll() is None and time.time() < deadline:
+            time.sleep(0.05)
+        time.sleep(0.3)
+        p.send_signal(signal.SIGTERM)
+        _, err = p.communicate(timeout=120)
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert p.returncode == 143, err
+    assert "Traceback" not in err
+    rec = _status(out)
+    assert rec["state"] == "interrupted" and rec["partial"] is True, rec
+    assert rec["checkpoint"]["file"] == ck.CHECKPOINT_FILE and 0 < rec["checkpoint"]["sim_time_s"] < 10.0
+    arrays, host = ck.read_checkpoint(out / ck.CHECKPOINT_FILE, "ck")
+    assert host["reason"] == "interrupted" and host["t"] == pytest.approx(rec["sim_time_s"])
+    assert not [q.name for q in out.iterdir() if q.name.startswith(".")]
+    p = _terratire("resume", str(out), "--quiet")
+    _, err = p.communicate(timeout=600)
+    assert p.returncode == 0, err
+    rec = _status(out)
+    assert rec["state"] == "complete" and len(rec["resumes"]) == 1 and rec["partial"] is False
+    assert not (out / ck.CHECKPOINT_FILE).exists()
+    _same_run_dirs(ref, out)
+    p = _terratire("resume", str(out))                  # a complete run: nothing to resume
+    _, err = p.communicate(timeout=120)
+    assert p.returncode == 2 and "the run is complete" in err and len(err.strip().splitlines()) == 1
+
+
+# the soil energy's running total is a float reduction over the columns inside the compaction
+# kernel (kernels/compaction.py): with two threads its order, and so its last bits, follow the
+# threads' timing.  docs/outputs.md (Determinism) states these tolerances.
+ENERGY_COLUMNS = ("soil_energy_j", "soil_power_w")
+ENERGY_RTOL = {"f64": 1e-12, "f32": 1e-4}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("precision", ["f64"])
+def test_two_threads_differ_only_in_the_soil_energy_within_its_tolerance(tmp_path, precision):
+    args = ["--threads", "2", "--precision", precision, "--quiet", "--set", "terrain.spacing_m=0.04",
+            "--set", "phases.0.duration_s=0.1", "--set", "phases.1.duration_s=0.3", "--set", "figures=false",
+            "--set", "vtk=false"]
+    outs = [tmp_path / "a", tmp_path / "b"]
+    for out in outs:
+        assert cli(["run", "rolling_ltx", *args, "--out", str(out)]) == 0
+    (ca, ta), (cb, tb) = (runner.read_timeseries(d / "timeseries.csv", d) for d in outs)
+    assert ca == cb and ta.shape == tb.shape
+    for k, name in enumerate(ca):
+        if name in ENERGY_COLUMNS:
+            np.testing.assert_allclose(ta[:, k], tb[:, k], rtol=ENERGY_RTOL[precision], atol=0, err_msg=name)
+        else:
+            assert np.array_equal(ta[:, k], tb[:, k]), name
+    with np.load(outs[0] / "fields.npz") as fa, np.load(outs[1] / "fields.npz") as fb:
+        for k in fa.files:                        # the per-cell fields are deterministic
+            assert fa[k].tobytes() == fb[k].tobytes(), k
+    sa, sb = (json.loads((d / "summary.json").read_text()) for d in outs)
+    assert sa["soil_energy_j"] == pytest.approx(sb["soil_energy_j"], rel=ENERGY_RTOL[precision])
