@@ -103,13 +103,13 @@ def _walkable(value) -> bool:
             return False
     except ImportError:  # pragma: no cover
         pass
-    return hasattr(value, "__dict__") and not dataclasses.is_dataclass(value)
+    return hasattr(value, "__dict__")
 
 
 def state_fields(roots: Iterable[Tuple[str, Any]]) -> Dict[str, Any]:
     """``{name: field}`` of every Taichi field held as an attribute of the ``roots``
     (``(name, object)`` pairs, walked in order) or of the engine objects they hold, in
-    lists or tuples too (``FFTStress.twiddle``).  Names are dotted attribute paths
+    lists, tuples and dicts too (``FFTStress.twiddle``).  Names are dotted attribute paths
     (``terrain.rho``, ``run.recorder.buffer``, ``terrain.fft.twiddle.0``); a field reached
     twice keeps its first name."""
     out: Dict[str, Any] = {}
@@ -124,6 +124,11 @@ def state_fields(roots: Iterable[Tuple[str, Any]]) -> Dict[str, Any]:
         if isinstance(value, (list, tuple)):
             for k, v in enumerate(value):
                 visit(f"{name}.{k}", v, depth)
+            return
+        if isinstance(value, dict):
+            for k, v in value.items():
+                if isinstance(k, (str, int)):
+                    visit(f"{name}.{k}", v, depth)
             return
         if depth > 4 or not _walkable(value) or id(value) in seen_objs:
             return

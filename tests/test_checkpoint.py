@@ -62,12 +62,13 @@ def test_state_fields_are_found_generically(ti64):
     a.twiddle = [ti.Vector.field(2, float, 4), ti.Vector.field(2, float, 2)]
     a.inner = Inner()
     a.inner.work = ti.Vector.field(3, float, 5)
+    a.bands = ({"acc": ti.field(float, 2)},)   # a tuple of dicts of fields
     a.host = np.zeros(3)
     b.surface = a.rho                       # an alias: stored once, under a's name
     b.own = ti.field(float, 7)
     b.other = a                             # a root met again: not walked twice
     fields = ck.state_fields([("a", a), ("b", b)])
-    assert sorted(fields) == ["a.count", "a.frame", "a.inner.work", "a.prm", "a.rho", "a.twiddle.0", "a.twiddle.1",
+    assert sorted(fields) == ["a.bands.0.acc", "a.count", "a.frame", "a.inner.work", "a.prm", "a.rho", "a.twiddle.0", "a.twiddle.1",
                               "b.own"]
     a.rho.from_numpy(np.arange(6.0).reshape(3, 2))
     a.count[None] = 7
