@@ -16,7 +16,8 @@ writing leaves the previous checkpoint whole.  It holds the whole state of a
   phase, interval within the phase, time into the pass, pending snapshot times, interval
   count, pass ends, the wall time so far and the first interval's), the snapshots, each
   pass's rut, the recorder's rows (host chunks + the device buffer, a field), the stage
-  timers and the Python-side caches (``Terrain._decay_dt``);
+  timers and the Python-side caches: every private attribute of the same objects that
+  holds None, a bool, a number or a string (``Terrain._decay_dt``; :func:`host_caches`);
 * **a signature**: the checkpoint format, the terratire version and git commit, and the
   validated scenario (precision and threads included), so that ``terratire resume``
   refuses a checkpoint whose config no longer matches it, or whose fields differ in name,
@@ -106,20 +107,19 @@ def _walkable(value) -> bool:
     return hasattr(value, "__dict__")
 
 
-def state_fields(roots: Iterable[Tuple[str, Any]]) -> Dict[str, Any]:
-    """``{name: field}`` of every Taichi field held as an attribute of the ``roots``
-    (``(name, object)`` pairs, walked in order) or of the engine objects they hold, in
-    lists, tuples and dicts too (``FFTStress.twiddle``).  Names are dotted attribute paths
-    (``terrain.rho``, ``run.recorder.buffer``, ``terrain.fft.twiddle.0``); a field reached
-    twice keeps its first name."""
-    out: Dict[str, Any] = {}
+def _walk(roots: Iterable[Tuple[str, Any]]) -> Tuple[Dict[str, Any], Dict[str, Any]]:
+    """(fields, objects): ``{path: field}`` and ``{path: object}`` of everything reachable from
+    the roots' attributes (see :func:`state_fields`)."""
+    fields: Dict[str, Any] = {}
+    objects: Dict[str, Any] = {}
     seen_fields, seen_objs = set(), set()
+    roots = list(roots)
 
     def visit(name: str, value, depth: int) -> None:
         if _is_field(value):
             if id(value) not in seen_fields:
                 seen_fields.add(id(value))
-                out[name] = value
+                fields[name] = value
             return
         if isinstance(value, (list, tuple)):
             for k, v in enumerate(value):
@@ -130,22 +130,56 @@ def state_fields(roots: Iterable[Tuple[str, Any]]) -> Dict[str, Any]:
                 if isinstance(k, (str, int)):
                     visit(f"{name}.{k}", v, depth)
             return
-        if depth > 4 or not _walkable(value) or id(value) in seen_objs:
+        if depth > 4 or not _walkable(value) or id(value) in seen_objs or any(value is o for _, o in roots):
             return
         seen_objs.add(id(value))
+        objects[name] = value
         for attr, v in vars(value).items():
             visit(f"{name}.{attr}", v, depth + 1)
 
-    roots = list(roots)
     for name, obj in roots:           # a root met inside another root is walked under its own name
         if id(obj) in seen_objs:
             continue
         seen_objs.add(id(obj))
+        objects[name] = obj
         for attr, v in vars(obj).items():
-            if any(v is o for _, o in roots):
-                continue
             visit(f"{name}.{attr}", v, 1)
+    return fields, objects
+
+
+def state_fields(roots: Iterable[Tuple[str, Any]]) -> Dict[str, Any]:
+    """``{name: field}`` of every Taichi field held as an attribute of the ``roots``
+    (``(name, object)`` pairs, walked in order) or of the engine objects they hold, in
+    lists, tuples and dicts too (``FFTStress.twiddle``).  Names are dotted attribute paths
+    (``terrain.rho``, ``run.recorder.buffer``, ``terrain.fft.twiddle.0``); a field reached
+    twice keeps its first name."""
+    return _walk(roots)[0]
+
+
+CACHE_TYPES = (type(None), bool, int, float, str)
+
+
+def host_caches(roots: Iterable[Tuple[str, Any]]) -> Dict[str, Any]:
+    """The Python-side caches of the same objects: every private attribute (``_name``) whose
+    value is None, a bool, an int, a float or a string (``terrain._decay_dt``, the fast
+    update's ``terrain._pending_dt``), as ``{path: value}``.  Found generically too, so a
+    cache added later is checkpointed without an edit here."""
+    out = {}
+    for path, obj in _walk(roots)[1].items():
+        for attr, v in vars(obj).items():
+            if attr.startswith("_") and not attr.startswith("__") and isinstance(v, CACHE_TYPES):
+                out[f"{path}.{attr}"] = v
     return out
+
+
+def restore_host_caches(roots: Iterable[Tuple[str, Any]], caches: Dict[str, Any]) -> None:
+    """Set the caches :func:`host_caches` recorded on the objects at the same paths (a cache
+    of an object that this run does not have is left out)."""
+    objects = _walk(roots)[1]
+    for key, value in caches.items():
+        path, attr = key.rsplit(".", 1)
+        if path in objects:
+            setattr(objects[path], attr, value)
 
 
 def field_arrays(name: str, fld) -> Dict[str, np.ndarray]:

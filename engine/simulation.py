@@ -366,13 +366,16 @@ class WheelRun:
         terrain's, the contact's, the tire's and the run's own (recorder buffer included)."""
         from .checkpoint import state_fields
 
-        return state_fields([("terrain", self.terrain), ("contact", self.contact), ("tire", self.tire),
-                             ("run", self)])
+        return state_fields(self._state_roots())
+
+    def _state_roots(self):
+        """The state blocks a checkpoint walks, in order (names of its fields and caches)."""
+        return [("terrain", self.terrain), ("contact", self.contact), ("tire", self.tire), ("run", self)]
 
     def checkpoint_state(self) -> Tuple[Dict[str, np.ndarray], Dict]:
         """(arrays, host record) of the run at its last safe point (see :meth:`run`), for
         engine.checkpoint.write_checkpoint; reads the device, changes nothing."""
-        from .checkpoint import FIELD, ROWS, SNAP, Position, field_arrays
+        from .checkpoint import FIELD, ROWS, SNAP, Position, field_arrays, host_caches
 
         pos = getattr(self, "_at", None)
         if pos is None:
@@ -388,7 +391,8 @@ class WheelRun:
         host = {"t": self.t, "position": pos.record(), "pass_ruts": list(self.pass_ruts),
                 "snapshots": len(self.snapshots), "snapshot_keys": [list(s) for s in self.snapshots],
                 "recorder": rec, "stage_s": dict(self.stage_s),
-                "terrain_decay_dt": self.terrain._decay_dt, "fields": len([k for k in arrays if k.startswith(FIELD)])}
+                "caches": {k: v for k, v in host_caches(self._state_roots()).items() if k != "run._wall0"},
+                "fields": len([k for k in arrays if k.startswith(FIELD)])}
         assert isinstance(pos, Position)
         return arrays, host
 
@@ -396,7 +400,7 @@ class WheelRun:
         """Put this run (built for the checkpoint's scenario) into the checkpoint's state, so
         that :meth:`run` continues from its position; a checkpoint whose fields differ in
         name, shape or dtype from this run's is a one-line ConfigError (nothing changed)."""
-        from .checkpoint import ROWS, SNAP, Position, check_fields, restore_fields
+        from .checkpoint import ROWS, SNAP, Position, check_fields, restore_fields, restore_host_caches
 
         fields = self.state_fields()
         check_fields(fields, arrays, where)
@@ -411,7 +415,7 @@ class WheelRun:
         self.pass_ruts = list(host["pass_ruts"])
         self.t = float(host["t"])
         self.stage_s = {k: float(host["stage_s"].get(k, 0.0)) for k in STAGES}
-        self.terrain._decay_dt = host["terrain_decay_dt"]
+        restore_host_caches(self._state_roots(), host["caches"])    # terrain._decay_dt and the like
         self._heading_of = None              # the heading field is restored; rewritten (same values) on use
         self._resume_at = Position(**host["position"])
 

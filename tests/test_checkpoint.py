@@ -39,7 +39,8 @@ def _status(out):
 # --------------------------------------------------------------------------- the pieces
 def test_state_fields_are_found_generically(ti64):
     """Every ti field held as an attribute (0-d, vector, matrix, struct, in a list, in a nested
-    engine object) is found once, under its first name; config models and arrays are skipped."""
+    engine object) is found once, under its first name; config models and arrays are skipped;
+    the private scalar attributes are the host caches."""
     import taichi as ti
 
     from terratire.engine import backend
@@ -64,12 +65,17 @@ def test_state_fields_are_found_generically(ti64):
     a.inner.work = ti.Vector.field(3, float, 5)
     a.bands = ({"acc": ti.field(float, 2)},)   # a tuple of dicts of fields
     a.host = np.zeros(3)
+    a._decay_dt, a.inner._stale, a._obj, a.public = 0.002, True, object(), 1.0      # host caches: private scalars
     b.surface = a.rho                       # an alias: stored once, under a's name
     b.own = ti.field(float, 7)
     b.other = a                             # a root met again: not walked twice
     fields = ck.state_fields([("a", a), ("b", b)])
     assert sorted(fields) == ["a.bands.0.acc", "a.count", "a.frame", "a.inner.work", "a.prm", "a.rho", "a.twiddle.0", "a.twiddle.1",
                               "b.own"]
+    assert ck.host_caches([("a", a), ("b", b)]) == {"a._decay_dt": 0.002, "a.inner._stale": True}
+    a._decay_dt, a.inner._stale = None, False
+    ck.restore_host_caches([("a", a), ("b", b)], {"a._decay_dt": 0.002, "a.inner._stale": True, "c._x": 1})
+    assert a._decay_dt == 0.002 and a.inner._stale is True
     a.rho.from_numpy(np.arange(6.0).reshape(3, 2))
     a.count[None] = 7
     a.frame[None] = np.eye(3) * 2
