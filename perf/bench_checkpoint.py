@@ -3,7 +3,8 @@
 The main job (configs/scenarios/rolling_ltx.yaml, its own precision f32, 2 threads by
 default) runs ``--intervals`` terrain intervals in WheelRun.run (the second half timed:
 the steady interval), which stops at a safe point and writes its exit checkpoint (the
-first write of a run: every field's first copy to the host), then writes the checkpoint ``--repeats`` times into a temporary run directory as
+first write of a run: every field's first copy to the host).  Then it writes the
+checkpoint ``--repeats`` times into a temporary run directory as
 ``terratire run --checkpoint-every`` does (the fields read from the device, the npz written
 to a temporary file, flushed to disk with fsync and renamed), reads it back and restores it
 into a new WheelRun.  Rows: the checkpoint's bytes (total, the fields, the recorder,
@@ -104,7 +105,8 @@ def measure(scenario: str, threads, precision, intervals: int, repeats: int) -> 
             "intervals_run": intervals, "first_intervals_wall_s": first_s, "steady_interval_s": steady_interval_s,
             "checkpoint_bytes": size, "field_bytes": int(sum(fields.values())), "fields": len(fields),
             "recorder_rows_bytes": int(arrays[ck.ROWS].nbytes), "largest_fields": largest,
-            "first_write_s": first_write[0] if first_write else None, "write_s_best": min(times), "write_s_median": statistics.median(times), "write_s_all": times,
+            "first_write_s": first_write[0] if first_write else None, "write_s_best": min(times),
+            "write_s_median": statistics.median(times), "write_s_all": times,
             "read_s": read_s, "restore_s": restore_s, "restored_equal": bool(same),
             "overhead_every_60s": statistics.median(times) / 60.0}
 

@@ -493,8 +493,9 @@ def check_threads(args) -> None:
             raise BadInput(f"--threads {t}: expected an integer >= 1 (leave it out to use all cores)")
 
 
-COMMANDS = {"run": cmd_run, "resume": cmd_resume, "plot": cmd_plot, "info": cmd_info, "bench": cmd_bench, "validate": cmd_validate,
-            "calibrate": cmd_calibrate, "calibrate-soil": cmd_calibrate_soil, "sweep": cmd_sweep}
+COMMANDS = {"run": cmd_run, "resume": cmd_resume, "plot": cmd_plot, "info": cmd_info, "bench": cmd_bench,
+            "validate": cmd_validate, "calibrate": cmd_calibrate, "calibrate-soil": cmd_calibrate_soil,
+            "sweep": cmd_sweep}
 
 
 def main(argv=None) -> int:

@@ -70,8 +70,8 @@ def test_state_fields_are_found_generically(ti64):
     b.own = ti.field(float, 7)
     b.other = a                             # a root met again: not walked twice
     fields = ck.state_fields([("a", a), ("b", b)])
-    assert sorted(fields) == ["a.bands.0.acc", "a.count", "a.frame", "a.inner.work", "a.prm", "a.rho", "a.twiddle.0", "a.twiddle.1",
-                              "b.own"]
+    assert sorted(fields) == ["a.bands.0.acc", "a.count", "a.frame", "a.inner.work", "a.prm", "a.rho",
+                              "a.twiddle.0", "a.twiddle.1", "b.own"]
     assert ck.host_caches([("a", a), ("b", b)]) == {"a._decay_dt": 0.002, "a.inner._stale": True}
     a._decay_dt, a.inner._stale = None, False
     ck.restore_host_caches([("a", a), ("b", b)], {"a._decay_dt": 0.002, "a.inner._stale": True, "c._x": 1})
@@ -156,8 +156,8 @@ def _fake_run_dir(tmp_path, state, overrides=SMALL, with_checkpoint=True):
 @pytest.mark.parametrize("state, with_checkpoint, edit, match", [
     ("interrupted", False, None, "checkpoint.npz: missing (expected a run made with terratire run --checkpoint-every"),
     ("complete", True, None, "the run is complete (nothing to resume)"),
-    ("failed", True, ("duration_s: 0.06", "duration_s: 0.08"), "no longer the checkpoint's scenario: phases.1.duration_s: 0.06 in the "
-                                       "checkpoint, 0.08 in config.yaml"),
+    ("failed", True, ("duration_s: 0.06", "duration_s: 0.08"),
+     "no longer the checkpoint's scenario: phases.1.duration_s: 0.06 in the checkpoint, 0.08 in config.yaml"),
     ("interrupted", True, ("threads: 1", "threads: 2"), "run.threads: 1 in the checkpoint, 2 in config.yaml"),
 ])
 def test_resume_refuses_with_one_line(tmp_path, capsys, state, with_checkpoint, edit, match):
@@ -196,10 +196,11 @@ def _same_results(a, b):
 
 @pytest.mark.parametrize("precision", ["f64", pytest.param("f32", marks=pytest.mark.slow)])
 def test_a_run_stopped_after_n_intervals_resumes_bit_for_bit(tmp_path, precision):
-    """In process, one thread (f64; f32 in the slow tier): the reference; a checkpointing run (periodic checkpoints after
-    intervals 20, 40 and 51) stopped by an exception inside interval 52, in the second pass; a run stopped by Ctrl-C at the safe
-    point after interval 13 (the exit checkpoint); each resumed from its checkpoint into the
-    same WheelRun, rewound, and compared with the reference bit for bit."""
+    """In process, one thread (f64; f32 in the slow tier): the reference; a checkpointing run
+    (periodic checkpoints after intervals 20, 40 and 51) stopped by an exception inside interval
+    52, in the second pass; a run stopped by Ctrl-C at the safe point after interval 13 (the exit
+    checkpoint); each resumed from its checkpoint into the same WheelRun, rewound, and compared
+    with the reference bit for bit."""
     from terratire.engine import backend
 
     sc, _ = load_scenario("multipass_rigid", SMALL + [f"run.precision={precision}"])
