@@ -156,6 +156,7 @@ def _fake_run_dir(tmp_path, state, overrides=SMALL, with_checkpoint=True):
 @pytest.mark.parametrize("state, with_checkpoint, edit, match", [
     ("interrupted", False, None, "checkpoint.npz: missing (expected a run made with terratire run --checkpoint-every"),
     ("complete", True, None, "the run is complete (nothing to resume)"),
+    ("running", True, None, "the run is still running (pid 1; expected an interrupted or failed run)"),
     ("failed", True, ("duration_s: 0.06", "duration_s: 0.08"),
      "no longer the checkpoint's scenario: phases.1.duration_s: 0.06 in the checkpoint, 0.08 in config.yaml"),
     ("interrupted", True, ("threads: 1", "threads: 2"), "run.threads: 1 in the checkpoint, 2 in config.yaml"),
