@@ -346,3 +346,20 @@ def test_two_threads_differ_only_in_the_soil_energy_within_its_tolerance(tmp_pat
             assert fa[k].tobytes() == fb[k].tobytes(), k
     sa, sb = (json.loads((d / "summary.json").read_text()) for d in outs)
     assert sa["soil_energy_j"] == pytest.approx(sb["soil_energy_j"], rel=ENERGY_RTOL[precision])
+
+
+def test_a_killed_run_resumes_but_not_from_fields_of_another_build(tmp_path, capsys):
+    """status.json 'running' with a dead pid (SIGKILL, a power cut) may resume; a checkpoint whose
+    fields are not the ones this config builds is refused with one line, leaving the folder as
+    it was."""
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    out = _fake_run_dir(tmp_path, "running")
+    rec = _status(out)
+    rec["pid"] = dead.pid
+    (out / "status.json").write_text(json.dumps(rec))
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    assert cli(["resume", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "checkpoint.npz: has no field terrain." in err[0], err
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
