@@ -344,14 +344,28 @@ class Checkpointer:
 
     def write(self, sim, reason: str = "periodic") -> bool:
         """Checkpoint ``sim`` (at a safe point) unless its error word is set (a diverged state
-        is never a checkpoint); returns whether it wrote one."""
+        is never a checkpoint); returns whether it wrote one.
+
+        A checkpoint that cannot be written (a full disk, a folder gone read-only) does not
+        stop the run: the previous checkpoint stays, one warning line goes to stderr (the
+        first time), ``stats["error"]`` records it and the next period tries again."""
+        import sys
+
         t0 = time.perf_counter()
         if float(sim.health.to_numpy()[0]) != 0.0:
             return False
         arrays, host = sim.checkpoint_state()
         host.update(format=FORMAT, reason=reason, every_s=self.every_s, signature=self.signature,
                     versions=versions(), written=_now())
-        size = write_checkpoint(self.path, arrays, host)
+        try:
+            size = write_checkpoint(self.path, arrays, host)
+        except OSError as exc:
+            msg = f"{self.path}: cannot write the checkpoint ({exc.strerror or exc}); the run goes on"
+            if "error" not in self.stats:
+                print(f"terratire: warning: {msg}", file=sys.stderr, flush=True)
+            self.stats["error"] = msg
+            self._last = self._clock()
+            return False
         dt = time.perf_counter() - t0
         self.stats.update(count=self.stats["count"] + 1, bytes=size, write_s=dt,
                           total_write_s=self.stats["total_write_s"] + dt, sim_time_s=sim.t)

@@ -407,11 +407,12 @@ def _checkpoint_record(ck) -> Dict[str, Any]:
     """status.json's ``checkpoint``: the file, the simulated time it holds, its size and write time."""
     from .checkpoint import CHECKPOINT_FILE
 
+    err = {"error": ck.stats["error"]} if ck.stats.get("error") else {}
     if not ck.path.is_file():
         return {"file": None, "note": "no checkpoint was written (the run stopped before its first safe point "
-                                      "or its error word was set)"}
+                                      "or its error word was set)", **err}
     return {"file": CHECKPOINT_FILE, "sim_time_s": ck.stats["sim_time_s"], "bytes": ck.path.stat().st_size,
-            "write_s": ck.stats["write_s"], "written": ck.stats["count"]}
+            "write_s": ck.stats["write_s"], "written": ck.stats["count"], **err}
 
 
 def resume_run(run_dir, quiet: bool = True, checkpoint_every: Optional[float] = None) -> RunResult:

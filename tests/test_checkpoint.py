@@ -363,3 +363,23 @@ def test_a_killed_run_resumes_but_not_from_fields_of_another_build(tmp_path, cap
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "checkpoint.npz: has no field terrain." in err[0], err
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+def test_a_checkpoint_that_cannot_be_written_does_not_stop_the_run(tmp_path, monkeypatch, capsys):
+    import types
+
+    sim = types.SimpleNamespace(health=types.SimpleNamespace(to_numpy=lambda: np.zeros(4)), t=0.5,
+                                checkpoint_state=lambda: ({"field/x": np.zeros(3)}, {"t": 0.5}))
+    k = ck.Checkpointer(tmp_path, 10.0, load_scenario("multipass_rigid", SMALL)[0])
+    assert k.write(sim) and (tmp_path / ck.CHECKPOINT_FILE).is_file()
+    good = (tmp_path / ck.CHECKPOINT_FILE).read_bytes()
+
+    def full(*a, **kw):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(ck, "write_checkpoint", full)
+    assert not k.write(sim) and not k.write(sim)
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "cannot write the checkpoint (No space left on device); the run goes on" in err[0]
+    assert "No space left" in k.stats["error"] and k.stats["count"] == 1
+    assert (tmp_path / ck.CHECKPOINT_FILE).read_bytes() == good           # the previous one stays
