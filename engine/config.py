@@ -318,6 +318,19 @@ class StressOptions(Strict):
                                                                    "farther than f z from every load, "
                                                                    "(1 + f^2)^(-(nu + 2) / 2) = eps, is skipped; "
                                                                    "0 disables it")
+    update: Literal["exact", "fast"] = Field(
+        "fast", description="wheel runs, direct path: how often each cell's stress and compaction are updated. "
+                            "exact: every cell in the loads' reach at every terrain interval. fast: the cells in "
+                            "depth bands, a band at depth z every P intervals (P the largest power of two <= "
+                            "z x 0.04 s/m / terrain_dt_s, at most 8: the main job's cells every interval above "
+                            "0.1 m, every 2, 4, 8 from 0.1, 0.2, 0.4 m) and at once when the total load moves by "
+                            "5 %, from the load list of the interval with the largest load since its last update; "
+                            "below 8 columns' depth summed on nodes 2 or 4 columns apart and interpolated. Energy, "
+                            "power and mass per column are kept as in exact; the fields are brought up to date "
+                            "when read. Held to exact by tests/test_fast_update.py: forces, sinkage and rut within "
+                            "1 %, soil energy within 2 %, density change, peak stress and energy per cell within "
+                            "2 % of each field's largest value (docs/model.md, Fast soil update). The FFT path "
+                            "and updates from host loads (Terrain.update) are always exact")
     footprints: bool = Field(True, description="wheel runs, direct path: each tire node's reaction is spread "
                                                "over its footprint (its share of the tread width and its arc) "
                                                "for the cells shallow enough to see it, instead of a point load "

@@ -232,12 +232,10 @@ class WheelRun:
         self._timed("tire_contact", self.tire.step, st["n_sub"], st["dt"])
         if sc.coupling.terrain and not self.time_stages:
             self._timed("terrain", tr.update_from_contact, self.contact, n_nodes, cap, st["terrain_dt"])
+        elif sc.coupling.terrain:
+            tr.update_from_contact_staged(self.contact, n_nodes, cap, st["terrain_dt"], self._timed)
         else:
             self._timed("loads", tr.take_contact_loads, self.contact, n_nodes, cap)
-            if sc.coupling.terrain:
-                self._timed("stress", tr.compute_stress)
-                self._timed("compaction", tr.compact, st["terrain_dt"])
-                self._timed("compaction", tr.displace, self.contact)
         self.t += st["terrain_dt"]
         if self._heading_of is not drv:
             self.heading[None] = heading_frame(drv).tolist()

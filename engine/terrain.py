@@ -65,6 +65,110 @@ def first_yield_stress(rho0: float, rho_ks: float, c: float, cs: float, sigma_k:
     return float(reference.first_yield_stress(rho0, rho_ks, c, cs, sigma_k, sigma_s))
 
 
+# The fast update's schedule (stress.update: fast; docs/model.md "Fast soil update"). A
+# cell whose centre lies z below the surface sees a stress bulb about z wide, which a wheel
+# at 1 m/s crosses in z / (1 m/s): its band is updated every P terrain intervals dt, P the
+# largest power of two <= z FAST_PERIOD_S_PER_M / dt (at most FAST_MAX_PERIOD: the main
+# job's cells every 2, 4, 8 intervals from 0.05, 0.1, 0.2 m), and summed on nodes c
+# columns apart, c the largest power of two <= z / (FAST_COARSE_DEPTHS x spacing) (at most
+# FAST_MAX_COARSE; 1 where the cells need footprint quadrature). Measured on the main job
+# (tests/test_fast_update.py): a period of 8 intervals from 0.1 m, or of 2 in the top cell,
+# takes density change and energy past 2 % of their largest values; coarse nodes from 4
+# columns' depth take them to 4 % (the layers at first yield are the sensitive ones).
+FAST_PERIOD_S_PER_M = 0.04
+FAST_MAX_PERIOD = 8
+FAST_COARSE_DEPTHS = 8.0
+FAST_MAX_COARSE = 4
+# a band is updated early when the total load moves by more than this fraction of its last
+# update's (a rolling LTX's nodes make it oscillate by about +-6 % as they pass)
+FAST_LOAD_CHANGE = 0.05
+
+
+def _pow2_floor(x: float, largest: int) -> int:
+    p = 1
+    while 2 * p <= min(x, largest) + 1e-9:
+        p *= 2
+    return p
+
+
+def fast_schedule(top_depths, quadrature, nus, spacing: float, period_depth: float = 0.025,
+                  max_period: int = FAST_MAX_PERIOD, coarse_depths: float = FAST_COARSE_DEPTHS,
+                  max_coarse: int = FAST_MAX_COARSE) -> List[Tuple[int, int, int, int]]:
+    """(k0, k1, period, c) of the fast update's depth bands: runs of cells with the same
+    period, coarse spacing and (coarse bands) Froehlich nu (module constants above).
+    ``top_depths[k]``: the initial depth of cell k's centre, m; ``quadrature[k]``: its
+    footprint points (along, across); ``nus[k]``: its nu."""
+    bands: List[Tuple[int, int, int, int]] = []
+    for k, z in enumerate(top_depths):
+        period = _pow2_floor(z / period_depth, max_period) if period_depth > 0 else 1
+        c = _pow2_floor(z / (coarse_depths * spacing), max_coarse) if tuple(quadrature[k]) == (1, 1) else 1
+        if bands and bands[-1][1] == k and bands[-1][2:] == (period, c) and (c == 1 or nus[k] == nus[k - 1]):
+            bands[-1] = (bands[-1][0], k + 1, period, c)
+        else:
+            bands.append((k, k + 1, period, c))
+    return bands
+
+
+class FastBand:
+    """One depth band of the fast update: cells [k0, k1), updated every ``period``
+    intervals, summed on nodes ``c`` columns apart (c = 1: on every column).
+
+    Static: index (in Terrain.bands), k0, k1, period, c, reach (m: the cutoff's reach at
+    the band's deepest initial depth), runs (the stress tasks: Terrain.stress_groups'
+    tuples cut to the band), the coarse nodes' levels (n_levels from z_first, h_level
+    apart; level_lanes).  Fields: the load list of the interval with the largest total
+    vertical load since the last update (xy, force, axis, half, count; w_max, N; cap, Pa;
+    w_last, N: the total load of the last update's list),
+    its box and regions (bbox; region: now, before, the one before; work, sregion,
+    cregion: this update's stress and compaction regions, empty when not due); tick
+    (intervals since the last update, for the schedule, starting staggered), elapsed,
+    dt (s, the interval of the last update), power (W, the band's power total at its last
+    update) and coarse (the nodes' sigma z^2).
+    """
+    _data_oriented = True
+
+    def __init__(self, index, k0, k1, period, c, reach, runs, max_loads, shape, h0):
+        nx, ny, _ = shape
+        self.index = int(index)
+        # the coarse nodes' levels, h0 apart: the cells' initial centre depths and as many
+        # above them as half their depth (compaction only lifts a cell towards its column's
+        # top: under the main job's rut the cells above compact by up to a third)
+        extra = min(int(k0), int(math.ceil(0.5 * (k0 + 0.5))))
+        self.n_levels = int(k1 - k0 + extra)
+        self.h_level = float(h0)
+        self.z_first = float((k0 + 0.5 - extra) * h0)
+        self.level_lanes = ks.depth_lanes(self.n_levels)
+        self.k0, self.k1, self.period, self.c, self.reach, self.runs = int(k0), int(k1), int(period), int(c), \
+            float(reach), tuple(runs)
+        n = int(max_loads)
+        self.xy, self.force = ks.load_fields(n)
+        self.axis, self.half = ks.footprint_fields(n)
+        self.count = ti.field(ti.i32, ())
+        self.bbox = ti.Vector.field(4, float, ())
+        self.region = ti.Vector.field(4, ti.i32, 3)
+        self.work = ti.Vector.field(4, ti.i32, 2)
+        self.sregion = ti.Vector.field(4, ti.i32, ())
+        self.cregion = ti.Vector.field(4, ti.i32, ())
+        self.tick, self.elapsed = ti.field(ti.i32, ()), ti.field(ti.i32, ())
+        self.w_max, self.w_last, self.cap, self.dt, self.power = (ti.field(float, ()) for _ in range(5))
+        self.coarse = ti.field(float, (nx // self.c + 2, ny // self.c + 2, self.n_levels)) if self.c > 1 \
+            else ti.field(float, (1, 1, 1))
+
+    def reset(self, tick: int) -> None:
+        for f in (self.region, self.work, self.coarse):
+            f.fill(0)
+        for f in (self.elapsed, self.count):
+            f[None] = 0
+        for f in (self.cap, self.power):
+            f[None] = 0.0
+        self.w_max[None] = -1.0
+        self.w_last[None] = -1.0
+        self.dt[None] = 1.0
+        self.sregion[None] = [0, 0, 0, 0]
+        self.cregion[None] = [0, 0, 0, 0]
+        self.tick[None] = int(tick)
+
+
 class Terrain(backend.StateBlock):
     """Soil-column grid and its state.
 
@@ -173,6 +277,13 @@ class Terrain(backend.StateBlock):
         self.fft = None
         if self.stress_method == "fft":
             self.fft = FFTStress(nx, ny, self.dx, centre_depths, self.nu_by_k, stress.kernel, self.info.real_np)
+        # the fast update's depth bands (wheel runs, direct path; see fast_schedule)
+        # (made at the first update_from_contact, whose dt sets the bands' periods)
+        self.update_mode = stress.update if self.stress_method == "direct" else "exact"
+        self.bands: Tuple[FastBand, ...] = ()
+        self._centre_depths = centre_depths
+        self._band_heights_stale = True
+        self._pending_dt: Optional[float] = None
         self.load_xy, self.load_force = ks.load_fields(self.max_loads)   # SOA: see func_sum_loads
         self.load_axis, self.load_half = ks.footprint_fields(self.max_loads)
         self.load_count = ti.field(ti.i32, ())
@@ -224,6 +335,49 @@ class Terrain(backend.StateBlock):
                     runs.append((k, k + 1, nu, *m))
         return runs
 
+    def _ensure_bands(self, dt: float) -> None:
+        """The fast update's bands and their fields, for terrain intervals of dt (once)."""
+        if self.update_mode != "fast" or self.bands:
+            return
+        nx, ny, nz = self.shape
+        self.bands = self._make_bands(self._centre_depths, dt)
+        self.band_height = ti.field(float, (nx, ny, len(self.bands)))
+        self.band_of_k = ti.field(ti.i32, nz)
+        self.band_of_k.from_numpy(np.array([next(b for b, band in enumerate(self.bands) if band.k0 <= k < band.k1)
+                                            for k in range(nz)], dtype=np.int32))
+        self.fast_decay = ti.field(float, nz)
+        self.cutoff_by_k = ti.field(float, nz)
+        self.cutoff_by_k.from_numpy(np.array([ks.cutoff_factor(nu, self.stress.cutoff) for nu in self.nu_by_k],
+                                             dtype=self.info.real_np))
+        self.surf_region = ti.Vector.field(4, ti.i32, 2)
+        self.fast_load_change = float(FAST_LOAD_CHANGE)
+        self._reset_bands()
+
+    def _make_bands(self, centre_depths, dt: float) -> Tuple[FastBand, ...]:
+        """The fast update's bands (fast_schedule) with their stress tasks: the stress groups'
+        runs cut to each band (a band with c > 1 sums point loads: its cells need no
+        footprint quadrature)."""
+        nz = self.shape[2]
+        quad = [None] * nz
+        for g in self.stress_groups:
+            for k in range(g[4], g[5]):
+                quad[k] = (g[6], g[7])
+        top = [(k + 0.5) * self.h0 for k in range(nz)]
+        bands = []
+        # the periods are set in time: FAST_PERIOD_S_PER_M s per m of depth
+        period_depth = float(dt) / FAST_PERIOD_S_PER_M
+        for k0, k1, period, c in fast_schedule(top, quad, list(self.nu_by_k), self.dx, period_depth,
+                                               FAST_MAX_PERIOD, FAST_COARSE_DEPTHS, FAST_MAX_COARSE):
+            runs = []
+            for nu, q, f, _, g0, g1, ma, mc in self.stress_groups:
+                a, b = max(k0, g0), min(k1, g1)
+                if a < b:
+                    runs.append((nu, q, f, ks.depth_lanes(b - a), a, b, ma, mc))
+            reach = min((self.shape[0] + self.shape[1]) * self.dx,
+                        max(r[2] for r in runs) * k1 * self.h0)
+            bands.append(FastBand(len(bands), k0, k1, period, c, reach, runs, self.max_loads, self.shape, self.h0))
+        return tuple(bands)
+
     # ------------------------------------------------------------------ state
     def reset(self) -> None:
         """Undisturbed soil: initial densities, zero stress, energy and loads."""
@@ -246,6 +400,16 @@ class Terrain(backend.StateBlock):
         self.berm_from.fill(sf.UNSET)
         self.flow[None] = [0.0, 0.0, 0.0]
         kc.kernel_reset_depths(self.mass, self.rho, self.surface_offset, self.depth, self.surface, self.base_z)
+        self._reset_bands()
+
+    def _reset_bands(self) -> None:
+        """The fast update's state: no held loads, staggered schedules, heights from rho."""
+        self._pending_dt = None
+        for b, band in enumerate(self.bands):
+            band.reset(band.period - 1 - b % band.period)
+        if self.bands:
+            self.surf_region.fill(0)
+        self._band_heights_stale = True
 
     def update_yield(self) -> None:
         """Recompute the cached yield stress of every cell (where its law's loading line reaches
@@ -304,6 +468,7 @@ class Terrain(backend.StateBlock):
         see kernels.compaction.func_compact; :meth:`set_stress` opens the whole grid)."""
         self._set_decay(dt)
         ku.kernel_terrain_compact(self, float(dt))
+        self._band_heights_stale = True
 
     def _set_decay(self, dt: float) -> None:
         """exp(-dt / tau) per layer, computed once per distinct dt."""
@@ -327,13 +492,52 @@ class Terrain(backend.StateBlock):
         """:meth:`take_contact_loads` then :meth:`update`, in one launch when the stress is
         summed directly (kernels.terrain_update.kernel_terrain_update)."""
         backend.require_generation(self.generation, "Terrain")
+        self._ensure_bands(dt)
         if self.fft is not None:
             self.take_contact_loads(contact, n_nodes, cap)
             self.update(dt)
             self.displace(contact)
             return
+        if self.bands:
+            self._refresh_band_heights()
+            ku.kernel_terrain_update_fast(self, contact, int(n_nodes), bool(cap), float(dt))
+            self._pending_dt = float(dt)
+            return
         self._set_decay(dt)
         ku.kernel_terrain_update(self, contact, int(n_nodes), bool(cap), float(dt))
+
+    def update_from_contact_staged(self, contact, n_nodes: int, cap: bool, dt: float, timed) -> None:
+        """:meth:`update_from_contact` in its stages, each launched through ``timed(stage,
+        function, *args)`` (WheelRun's profile: loads, stress, compaction)."""
+        backend.require_generation(self.generation, "Terrain")
+        self._ensure_bands(dt)
+        if not self.bands:
+            timed("loads", self.take_contact_loads, contact, n_nodes, cap)
+            timed("stress", self.compute_stress)
+            timed("compaction", self.compact, dt)
+            timed("compaction", self.displace, contact)
+            return
+        self._refresh_band_heights()
+        timed("loads", ku.kernel_fast_loads, self, contact, int(n_nodes), bool(cap), float(dt))
+        timed("stress", ku.kernel_fast_stress, self)
+        timed("compaction", ku.kernel_fast_compact, self)
+        timed("compaction", self.displace, contact)
+        self._pending_dt = float(dt)
+
+    def flush(self) -> None:
+        """Fast update: bring every band up to date now (each applies the load list it holds
+        over the time since its last update), so that the fields are those of the last
+        interval. The host views (fields, totals_host, state_arrays) call it; nothing to do
+        in exact mode or when no interval ran since."""
+        if self.bands and self._pending_dt is not None:
+            ku.kernel_terrain_flush(self, self._pending_dt)
+            self._pending_dt = None
+
+    def _refresh_band_heights(self) -> None:
+        """The bands' column heights from rho, after anything but the fast update moved it."""
+        if self._band_heights_stale:
+            kc.kernel_band_heights(self.mass, self.rho, self.band_of_k, self.band_height)
+            self._band_heights_stale = False
 
     def displace(self, contact) -> None:
         """One soil: bring the columns in reach to their displaced soil and berms
@@ -349,6 +553,7 @@ class Terrain(backend.StateBlock):
 
     def state_arrays(self) -> Dict[str, np.ndarray]:
         """The history a later run needs besides ``fields()`` (see :meth:`load_state`)."""
+        self.flush()
         return {"rho_plastic": self.rho_p.to_numpy().astype(np.float64),
                 "sigma_prev": self.sigma_prev.to_numpy().astype(np.float64),
                 "berm_from": self.berm_from.to_numpy()}
@@ -378,6 +583,7 @@ class Terrain(backend.StateBlock):
         plastic = np.asarray(arrays.get("energy_plastic", 0.0)).sum()
         self.totals[None] = [0.0, float(energy), float(plastic), 0.0]
         kc.kernel_reset_depths(self.mass, self.rho, self.surface_offset, self.depth, self.surface, self.base_z)
+        self._band_heights_stale = True
 
     # ------------------------------------------------------------------ host views
     def column_centres(self) -> Tuple[np.ndarray, np.ndarray]:
@@ -388,6 +594,7 @@ class Terrain(backend.StateBlock):
 
     def fields(self) -> Dict[str, np.ndarray]:
         """Host copies of the per-cell fields (as written to ``fields.npz``)."""
+        self.flush()
         rho = self.rho.to_numpy().astype(np.float64)
         energy = self.energy.to_numpy().astype(np.float64)
         plastic = self.energy_plastic.to_numpy().astype(np.float64)
@@ -414,5 +621,6 @@ class Terrain(backend.StateBlock):
         }
 
     def totals_host(self) -> Dict[str, float]:
+        self.flush()
         t = self.totals.to_numpy().astype(np.float64)
         return {"energy_step_j": t[0], "energy_j": t[1], "energy_plastic_j": t[2], "power_w": t[3]}

@@ -114,6 +114,89 @@ def func_osr_yield_stress(rho_p, rho_s, v_i, l_y, n_vcl, lam, kappa, kappa2, p_p
 
 
 @ti.func
+def func_compact_cell(
+    # Model, per layer index k (as func_compact):
+    rho_ks_in: ti.template(), c_index_in: ti.template(), cs_index_in: ti.template(),
+    sigma_k_in: ti.template(), sigma_s_in: ti.template(), decay_in: ti.template(),
+    with_osr: ti.template(), law_in: ti.template(), rho_s_in: ti.template(), v_i_in: ti.template(),
+    l_y_in: ti.template(), n_vcl_in: ti.template(), lambda_in: ti.template(), kappa_in: ti.template(),
+    kappa2_in: ti.template(), p_per_sigma_in: ti.template(),
+    # Grid, the cell and the rate:
+    cell_area: float, i, j, k, inv_dt,
+    # Cell state in:
+    sigma_in: ti.template(), mass_in: ti.template(),
+    # Cell state in/out:
+    rho_io: ti.template(), rho_p_io: ti.template(), yield_io: ti.template(), sigma_prev_io: ti.template(),
+    sigma_peak_io: ti.template(), energy_io: ti.template(), energy_plastic_io: ti.template(),
+    # Out:
+    power_out: ti.template(),
+):
+    """The density law of one cell over one update under ``sigma_in[i, j, k]`` (module
+    docstring): returns (work of the update, its plastic part, J; the cell's new height, m).
+    ``decay_in[k]`` is exp(-dt / tau) of the update's dt, ``inv_dt`` = 1 / dt."""
+    s_new = ti.max(sigma_in[i, j, k], 0.0)
+    s_old = sigma_prev_io[i, j, k]
+    m = mass_in[i, j, k]
+    rho_old = rho_io[i, j, k]
+    de = 0.0
+    de_p = 0.0
+    h = m / rho_old
+    if s_new == 0.0 and s_old == 0.0:
+        # quiet cell (e.g. shallow, beyond its depth's reach): rho = rho_p, nothing
+        # changes but its depth below the compressing cells above
+        power_out[i, j, k] = 0.0
+    else:
+        rp_old = rho_p_io[i, j, k]
+        osr = False
+        if ti.static(with_osr):
+            osr = law_in[k] == LAW_OSULLIVAN_ROBERTSON
+        el = 0.0
+        lp = 0.0
+        if osr:
+            lp = func_osr_log_stress(s_new, p_per_sigma_in[k])
+        else:
+            el = func_elastic(s_new, cs_index_in[k], sigma_s_in[k])
+        # below the stress at which the loading line reaches rho_p (the yield cache) the
+        # target is rho_p (the elastic part only lowers it): no logarithm needed
+        target = rp_old
+        if s_new > yield_io[i, j, k]:
+            if osr:
+                target = ti.max(rp_old, rho_s_in[k] / func_osr_unloaded_volume(
+                    lp, v_i_in[k], l_y_in[k], n_vcl_in[k], lambda_in[k], kappa_in[k], kappa2_in[k]))
+            else:
+                target = ti.max(rp_old, func_virgin(s_new, rho_ks_in[k], c_index_in[k], sigma_k_in[k]) - el)
+        decay = decay_in[k]                  # exp(-dt / tau) of the layer, 0 for tau = 0
+        rp_new = target - (target - rp_old) * decay
+        if rp_new != rp_old:
+            if osr:
+                yield_io[i, j, k] = func_osr_yield_stress(rp_new, rho_s_in[k], v_i_in[k], l_y_in[k], n_vcl_in[k],
+                                                          lambda_in[k], kappa_in[k], kappa2_in[k],
+                                                          p_per_sigma_in[k])
+            else:
+                yield_io[i, j, k] = func_virgin_stress(rp_new, rho_ks_in[k], c_index_in[k], sigma_k_in[k])
+        rho_new = rp_new + el
+        dh_p = m * (rp_new - rp_old) / (rho_old * rho_new)
+        if osr:                              # on the recompression line; plastic part of dh in v
+            rho_new = rho_s_in[k] / (rho_s_in[k] / rp_new - kappa_in[k] * lp)
+            dh_p = m * (1.0 / rp_old - 1.0 / rp_new)
+        dh = m / rho_old - m / rho_new                      # compression positive
+        s_avg = 0.5 * (s_old + s_new)
+        de = s_avg * cell_area * dh
+        rho_io[i, j, k] = rho_new
+        sigma_prev_io[i, j, k] = s_new
+        if s_new > sigma_peak_io[i, j, k]:
+            sigma_peak_io[i, j, k] = s_new
+        de_p = s_avg * cell_area * dh_p
+        energy_io[i, j, k] += de
+        if rp_new != rp_old:              # plastic state moved (else nothing to store)
+            rho_p_io[i, j, k] = rp_new
+            energy_plastic_io[i, j, k] += de_p
+        power_out[i, j, k] = de * inv_dt
+        h = m / rho_new
+    return de, de_p, h
+
+
+@ti.func
 def func_compact(
     # Model, per layer index k:
     rho_ks_in: ti.template(), c_index_in: ti.template(), cs_index_in: ti.template(),
@@ -166,72 +249,131 @@ def func_compact(
         step_e = 0.0
         step_p = 0.0
         for k in range(nz):
-            s_new = ti.max(sigma_in[i, j, k], 0.0)
-            s_old = sigma_prev_io[i, j, k]
-            m = mass_in[i, j, k]
-            rho_old = rho_io[i, j, k]
-            if s_new == 0.0 and s_old == 0.0:
-                # quiet cell (e.g. shallow, beyond its depth's reach): rho = rho_p, nothing
-                # changes but its depth below the compressing cells above
-                power_out[i, j, k] = 0.0
-                h0 = m / rho_old
-                depth_out[i, j, k] = col_height + 0.5 * h0
-                col_height += h0
-                continue
-            rp_old = rho_p_io[i, j, k]
-            osr = False
-            if ti.static(with_osr):
-                osr = law_in[k] == LAW_OSULLIVAN_ROBERTSON
-            el = 0.0
-            lp = 0.0
-            if osr:
-                lp = func_osr_log_stress(s_new, p_per_sigma_in[k])
-            else:
-                el = func_elastic(s_new, cs_index_in[k], sigma_s_in[k])
-            # below the stress at which the loading line reaches rho_p (the yield cache) the
-            # target is rho_p (the elastic part only lowers it): no logarithm needed
-            target = rp_old
-            if s_new > yield_io[i, j, k]:
-                if osr:
-                    target = ti.max(rp_old, rho_s_in[k] / func_osr_unloaded_volume(
-                        lp, v_i_in[k], l_y_in[k], n_vcl_in[k], lambda_in[k], kappa_in[k], kappa2_in[k]))
-                else:
-                    target = ti.max(rp_old, func_virgin(s_new, rho_ks_in[k], c_index_in[k], sigma_k_in[k]) - el)
-            decay = decay_in[k]                  # exp(-dt / tau) of the layer, 0 for tau = 0
-            rp_new = target - (target - rp_old) * decay
-            if rp_new != rp_old:
-                if osr:
-                    yield_io[i, j, k] = func_osr_yield_stress(rp_new, rho_s_in[k], v_i_in[k], l_y_in[k], n_vcl_in[k],
-                                                              lambda_in[k], kappa_in[k], kappa2_in[k],
-                                                              p_per_sigma_in[k])
-                else:
-                    yield_io[i, j, k] = func_virgin_stress(rp_new, rho_ks_in[k], c_index_in[k], sigma_k_in[k])
-            rho_new = rp_new + el
-            dh_p = m * (rp_new - rp_old) / (rho_old * rho_new)
-            if osr:                              # on the recompression line; plastic part of dh in v
-                rho_new = rho_s_in[k] / (rho_s_in[k] / rp_new - kappa_in[k] * lp)
-                dh_p = m * (1.0 / rp_old - 1.0 / rp_new)
-            dh = m / rho_old - m / rho_new                      # compression positive
-            s_avg = 0.5 * (s_old + s_new)
-            de = s_avg * cell_area * dh
-            rho_io[i, j, k] = rho_new
-            sigma_prev_io[i, j, k] = s_new
-            if s_new > sigma_peak_io[i, j, k]:
-                sigma_peak_io[i, j, k] = s_new
-            de_p = s_avg * cell_area * dh_p
-            energy_io[i, j, k] += de
-            if rp_new != rp_old:              # plastic state moved (else nothing to store)
-                rho_p_io[i, j, k] = rp_new
-                energy_plastic_io[i, j, k] += de_p
-            power_out[i, j, k] = de * inv_dt
+            de, de_p, h = func_compact_cell(
+                rho_ks_in, c_index_in, cs_index_in, sigma_k_in, sigma_s_in, decay_in, with_osr, law_in, rho_s_in,
+                v_i_in, l_y_in, n_vcl_in, lambda_in, kappa_in, kappa2_in, p_per_sigma_in, cell_area, i, j, k,
+                inv_dt, sigma_in, mass_in, rho_io, rho_p_io, yield_io, sigma_prev_io, sigma_peak_io, energy_io,
+                energy_plastic_io, power_out)
             step_e += de
             step_p += de_p
-            h = m / rho_new
             depth_out[i, j, k] = col_height + 0.5 * h            # from the top, fixed below
             col_height += h
         surface_change_out[i, j] = base_z + col_height + offset_in[i, j] - surface_out[i, j]
         surface_out[i, j] = base_z + col_height + offset_in[i, j]
         totals_out[None] += ti.Vector([step_e, step_e, step_p, step_e * inv_dt])
+
+
+@ti.func
+def func_compact_band(
+    # Model, per layer index k (as func_compact):
+    rho_ks_in: ti.template(), c_index_in: ti.template(), cs_index_in: ti.template(),
+    sigma_k_in: ti.template(), sigma_s_in: ti.template(), decay_in: ti.template(),
+    with_osr: ti.template(), law_in: ti.template(), rho_s_in: ti.template(), v_i_in: ti.template(),
+    l_y_in: ti.template(), n_vcl_in: ti.template(), lambda_in: ti.template(), kappa_in: ti.template(),
+    kappa2_in: ti.template(), p_per_sigma_in: ti.template(),
+    # The band (static): its cells [k_begin, k_end), its index, its coarse node spacing c (1: none)
+    # and the coarse nodes' levels (kernels.subsoil_stress.func_stress_coarse)
+    k_begin: ti.template(), k_end: ti.template(), band: ti.template(), c: ti.template(), z_first: ti.template(),
+    h_level: ti.template(), n_levels: ti.template(),
+    # Grid:
+    cell_area: float, origin_x: float, origin_y: float, spacing: float, cutoff_in: ti.template(),
+    # Band state in (dt_in: the band's update interval, 0-d; regions 0-d: the columns to visit,
+    # the columns whose stress is interpolated; bbox_in: the band's loads' box):
+    dt_in: ti.template(), region_in: ti.template(), stress_region_in: ti.template(), bbox_in: ti.template(),
+    coarse_in: ti.template(), mass_in: ti.template(),
+    # Cell state in/out (sigma_io: written here from coarse_in when c > 1):
+    sigma_io: ti.template(), rho_io: ti.template(), rho_p_io: ti.template(), yield_io: ti.template(),
+    sigma_prev_io: ti.template(), sigma_peak_io: ti.template(), energy_io: ti.template(),
+    energy_plastic_io: ti.template(), band_height_io: ti.template(),
+    # Out (power_io: the band's share of the power total, 0-d, added to):
+    power_out: ti.template(), depth_out: ti.template(), totals_io: ti.template(), power_io: ti.template(),
+):
+    """func_compact for the cells of one depth band (the fast update, kernels.terrain_update),
+    over the band's own interval ``dt_in[None]``.
+
+    The column's height is the sum of its bands' heights (``band_height_io[i, j, b]``, the
+    cells of band b): a band's depths start below the current heights of the bands above
+    it, and its own height is stored for the surface (func_surface_from_bands).  With
+    ``c > 1`` the band's stress is first interpolated from its coarse nodes
+    (kernels.subsoil_stress.func_interpolate) on the columns of ``stress_region_in``, a
+    cell beyond its own reach (``cutoff_in[k]`` x depth from the box) set to zero, as the
+    direct sums do.  Adds the band's work to ``totals_io`` (this update, total, plastic,
+    power) and its power to ``power_io``."""
+    dt = dt_in[None]
+    inv_dt = 1.0 / dt
+    bb = bbox_in[None]
+    su = stress_region_in[None]
+    u = region_in[None]
+    for i, j in ti.ndrange((u[0], u[1]), (u[2], u[3])):
+        if ti.static(c > 1):
+            if su[0] <= i < su[1] and su[2] <= j < su[3]:
+                x = origin_x + (i + 0.5) * spacing
+                y = origin_y + (j + 0.5) * spacing
+                ox = ti.max(0.0, ti.max(bb[0] - x, x - bb[1]))
+                oy = ti.max(0.0, ti.max(bb[2] - y, y - bb[3]))
+                off2 = ox * ox + oy * oy
+                for k in range(k_begin, k_end):
+                    d = depth_out[i, j, k]
+                    s = ss.func_interpolate(i, j, d, c, z_first, h_level, n_levels, coarse_in)
+                    sigma_io[i, j, k] = s if off2 <= (cutoff_in[k] * d) ** 2 else 0.0
+        active = False
+        for k in range(k_begin, k_end):
+            if sigma_io[i, j, k] > 0.0 or sigma_prev_io[i, j, k] > 0.0:
+                active = True
+        if active:
+            top = 0.0
+            for b in ti.static(range(band)):
+                top += band_height_io[i, j, b]
+            col = 0.0
+            step_e = 0.0
+            step_p = 0.0
+            for k in range(k_begin, k_end):
+                de, de_p, h = func_compact_cell(
+                    rho_ks_in, c_index_in, cs_index_in, sigma_k_in, sigma_s_in, decay_in, with_osr, law_in,
+                    rho_s_in, v_i_in, l_y_in, n_vcl_in, lambda_in, kappa_in, kappa2_in, p_per_sigma_in, cell_area,
+                    i, j, k, inv_dt, sigma_io, mass_in, rho_io, rho_p_io, yield_io, sigma_prev_io, sigma_peak_io,
+                    energy_io, energy_plastic_io, power_out)
+                step_e += de
+                step_p += de_p
+                depth_out[i, j, k] = top + col + 0.5 * h
+                col += h
+            band_height_io[i, j, band] = col
+            totals_io[None] += ti.Vector([step_e, step_e, step_p, step_e * inv_dt])
+            power_io[None] += step_e * inv_dt
+        else:
+            for k in range(k_begin, k_end):
+                power_out[i, j, k] = 0.0
+
+
+@ti.func
+def func_surface_from_bands(base_z: float, bands_region_in: ti.template(), region_in: ti.template(),
+                            band_height_in: ti.template(), offset_in: ti.template(), surface_io: ti.template(),
+                            surface_change_out: ti.template()):
+    """The fast update's surface: base + the column's band heights + ``offset_in``, and its
+    rise over this update, on the columns of ``bands_region_in[1]`` (every column a band
+    visited now or at the update before) and of ``region_in[0..2]`` (the loads' reach, where
+    the one-soil displacement adds its change next)."""
+    nb = ti.static(band_height_in.shape[2])
+    u = ss.func_union(ss.func_union(ss.func_union(region_in[0], region_in[1]), region_in[2]), bands_region_in[1])
+    for i, j in ti.ndrange((u[0], u[1]), (u[2], u[3])):
+        col = 0.0
+        for b in ti.static(range(nb)):
+            col += band_height_in[i, j, b]
+        new = base_z + col + offset_in[i, j]
+        surface_change_out[i, j] = new - surface_io[i, j]
+        surface_io[i, j] = new
+
+
+@ti.kernel
+def kernel_band_heights(mass_in: ti.template(), rho_in: ti.template(), band_of_k: ti.template(),
+                        band_height_out: ti.template()):
+    """Each column's height per depth band (the fast update) from the current densities."""
+    nz = ti.static(rho_in.shape[2])
+    for i, j in ti.ndrange(rho_in.shape[0], rho_in.shape[1]):
+        for b in range(band_height_out.shape[2]):
+            band_height_out[i, j, b] = 0.0
+        for k in range(nz):
+            band_height_out[i, j, band_of_k[k]] += mass_in[i, j, k] / rho_in[i, j, k]
 
 
 @ti.kernel

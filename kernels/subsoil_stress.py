@@ -190,25 +190,34 @@ def func_prepare_loads(
     """
     ti.loop_config(serialize=True)
     for _ in range(1):
-        lo = ti.Vector([1e30, 1e30])
-        hi = ti.Vector([-1e30, -1e30])
-        for k in range(count_in[None]):
-            r = load_half_in[k].norm()           # the footprint lies within r of its centre
-            lo = ti.min(lo, load_xy_in[k] - r)
-            hi = ti.max(hi, load_xy_in[k] + r)
-        bb = ti.Vector([lo[0], hi[0], lo[1], hi[1]])
-        bbox_out[None] = bb
-        region_io[2] = region_io[1]
-        region_io[1] = region_io[0]
-        r = ti.Vector([0, 0, 0, 0])
-        if count_in[None] > 0:
-            r[0] = ti.max(0, ti.cast(ti.floor((bb[0] - reach - origin_x) / spacing - 0.5), ti.i32))
-            r[1] = ti.min(nx, ti.cast(ti.floor((bb[1] + reach - origin_x) / spacing - 0.5), ti.i32) + 2)
-            r[2] = ti.max(0, ti.cast(ti.floor((bb[2] - reach - origin_y) / spacing - 0.5), ti.i32))
-            r[3] = ti.min(ny, ti.cast(ti.floor((bb[3] + reach - origin_y) / spacing - 0.5), ti.i32) + 2)
-            r[1] = ti.max(r[1], r[0])
-            r[3] = ti.max(r[3], r[2])
-        region_io[0] = r
+        func_box_region(load_xy_in, load_half_in, count_in[None], reach, origin_x, origin_y, spacing, nx, ny,
+                        bbox_out, region_io)
+
+
+@ti.func
+def func_box_region(load_xy_in: ti.template(), load_half_in: ti.template(), n_loads, reach: float,
+                    origin_x: float, origin_y: float, spacing: float, nx: ti.i32, ny: ti.i32,
+                    bbox_out: ti.template(), region_io: ti.template()):
+    """func_prepare_loads' body, for a caller's own serial loop (no top-level loop here)."""
+    lo = ti.Vector([1e30, 1e30])
+    hi = ti.Vector([-1e30, -1e30])
+    for k in range(n_loads):
+        r = load_half_in[k].norm()           # the footprint lies within r of its centre
+        lo = ti.min(lo, load_xy_in[k] - r)
+        hi = ti.max(hi, load_xy_in[k] + r)
+    bb = ti.Vector([lo[0], hi[0], lo[1], hi[1]])
+    bbox_out[None] = bb
+    region_io[2] = region_io[1]
+    region_io[1] = region_io[0]
+    r = ti.Vector([0, 0, 0, 0])
+    if n_loads > 0:
+        r[0] = ti.max(0, ti.cast(ti.floor((bb[0] - reach - origin_x) / spacing - 0.5), ti.i32))
+        r[1] = ti.min(nx, ti.cast(ti.floor((bb[1] + reach - origin_x) / spacing - 0.5), ti.i32) + 2)
+        r[2] = ti.max(0, ti.cast(ti.floor((bb[2] - reach - origin_y) / spacing - 0.5), ti.i32))
+        r[3] = ti.min(ny, ti.cast(ti.floor((bb[3] + reach - origin_y) / spacing - 0.5), ti.i32) + 2)
+        r[1] = ti.max(r[1], r[0])
+        r[3] = ti.max(r[3], r[2])
+    region_io[0] = r
 
 
 @ti.func
@@ -287,3 +296,67 @@ def func_stress_grid(
                     # the cutoff does not depend on how the cells are blocked, and compaction
                     # can pass the cell by (it is quiet at zero stress)
                     sigma_out[i, j, k0 + lane] = s[lane] if off2 <= (cutoff_f * z[lane]) ** 2 else 0.0
+
+
+@ti.func
+def func_stress_coarse(
+    # Model:
+    nu: float, q: ti.template(), cutoff_f: float, lanes: ti.template(),
+    # Grid (coarse: a node every ``c`` columns, static; node (I, J) sits on column (c I, c J)),
+    # its levels: n_levels depths from z_first, h apart (static):
+    origin_x: float, origin_y: float, spacing: float, c: ti.template(), z_first: ti.template(), h: ti.template(),
+    n_levels: ti.template(),
+    # Loads in (point loads: the coarse layers lie deeper than any footprint needs):
+    load_xy_in: ti.template(), load_force_in: ti.template(), count_in: ti.template(), bbox_in: ti.template(),
+    cap_in: ti.template(), region_in: ti.template(),
+    # Out: (nodes x, nodes y, levels): sigma z^2 (N: it varies slowly with depth)
+    coarse_out: ti.template(),
+):
+    """func_stress_grid's sums on a coarser lattice of columns and at fixed depths, for
+    interpolation (func_interpolate): the nodes around the fine columns of
+    ``region_in[None]``, one beyond it on each side.  Fixed depths because the cells' own
+    depths differ from column to column by the compaction above them (under a rut by a
+    good part of a cell), which a lattice of columns cannot follow.  The cutoff skips a
+    node only beyond the reach of its deepest level plus the node spacing, so that every
+    fine cell within its own reach interpolates from nodes that were summed."""
+    bb = bbox_in[None]
+    cap = cap_in[None]
+    n_loads = count_in[None]
+    u = region_in[None]
+    margin = 1.5 * c * spacing
+    for I, J in ti.ndrange((u[0] // c, (u[1] + c - 1) // c + 1), (u[2] // c, (u[3] + c - 1) // c + 1)):
+        x = origin_x + (c * I + 0.5) * spacing
+        y = origin_y + (c * J + 0.5) * spacing
+        ox = ti.max(0.0, ti.max(bb[0] - x, x - bb[1]))
+        oy = ti.max(0.0, ti.max(bb[2] - y, y - bb[3]))
+        off = ti.sqrt(ox * ox + oy * oy)
+        for blk in ti.static(range((n_levels + lanes - 1) // lanes)):
+            m0 = ti.static(blk * lanes)
+            z = ti.Vector([z_first + h * min(m0 + lane, n_levels - 1) for lane in ti.static(range(lanes))])
+            s = z * 0.0
+            if n_loads > 0 and off <= cutoff_f * z.max() + margin:
+                s = func_sum_loads(x, y, z, nu, q, load_xy_in, load_force_in, n_loads)
+                if cap > 0.0:
+                    s = ti.min(s, cap)
+            for lane in ti.static(range(lanes)):
+                if ti.static(m0 + lane < n_levels):
+                    coarse_out[I, J, m0 + lane] = s[lane] * z[lane] * z[lane]
+
+
+@ti.func
+def func_interpolate(i, j, depth, c: ti.template(), z_first: ti.template(), h: ti.template(),
+                     n_levels: ti.template(), coarse_in: ti.template()):
+    """sigma at column (i, j) and ``depth`` from the nodes of func_stress_coarse: bilinear
+    across the columns, linear in depth between levels (clamped to them), of sigma z^2."""
+    I = i // c
+    J = j // c
+    tx = (i - c * I) / c
+    ty = (j - c * J) / c
+    t = ti.min(ti.max((depth - z_first) / h, 0.0), n_levels - 1.0)
+    m = ti.min(ti.cast(ti.floor(t), ti.i32), n_levels - 2)
+    w = t - m
+    g0 = ((1.0 - tx) * ((1.0 - ty) * coarse_in[I, J, m] + ty * coarse_in[I, J + 1, m])
+          + tx * ((1.0 - ty) * coarse_in[I + 1, J, m] + ty * coarse_in[I + 1, J + 1, m]))
+    g1 = ((1.0 - tx) * ((1.0 - ty) * coarse_in[I, J, m + 1] + ty * coarse_in[I, J + 1, m + 1])
+          + tx * ((1.0 - ty) * coarse_in[I + 1, J, m + 1] + ty * coarse_in[I + 1, J + 1, m + 1]))
+    return ((1.0 - w) * g0 + w * g1) / (depth * depth)

@@ -12,6 +12,11 @@ top-level loops of inlined functions stay separate tasks, serial or parallel, in
 The functions keep their flat, commented parameter lists (what each reads and writes);
 the block's fields are bound here. Grid geometry (origin, spacing, reach, the nu groups)
 is read from the block at compile time: it is fixed for the life of a Terrain.
+
+``kernel_terrain_update_fast`` is the fast update (``stress.update: fast``, docs/model.md
+"Fast soil update"): the cells are split into depth bands (engine.terrain.FastBand), each
+updated every ``period`` intervals from the load list of the interval of its largest load,
+the deepest ones summed on coarser columns and interpolated.
 """
 import taichi as ti
 
@@ -105,3 +110,155 @@ def kernel_contact_loads(terrain: ti.template(), contact: ti.template(), n_nodes
     """The contact's mean reactions become the terrain's load list (no terrain update)."""
     ct.func_loads_to_terrain(n_nodes, contact, cap, terrain.load_xy, terrain.load_force, terrain.load_axis,
                              terrain.load_half, terrain.load_count, terrain.stress_cap)
+
+
+# --------------------------------------------------------------------------- fast update
+@ti.func
+def func_fast_schedule(terrain: ti.template(), dt, flush: ti.template()):
+    """The fast update's serial part, after the interval's load list is made
+    (kernels.contact.func_loads_to_terrain): each band keeps the load list of the interval
+    with the largest total vertical load since its last update (its peak: the cells' peak
+    stress, their plastic compaction and its work all follow the peaks of the load, which
+    a rolling tire's nodes make oscillate by several per cent at the rate they pass); a band
+    whose period is up takes it, with its box and regions (now, last update, the one
+    before: as kernels.subsoil_stress.func_prepare_loads), its interval dt and the decay
+    exp(-dt / tau) of its cells.  A band is due early when the total load differs from its
+    last update's by more than ``terrain.fast_load_change`` of it (a wheel dropped onto
+    the soil, a step in the load).  A band not due gets empty regions: its stress and
+    compaction tasks do nothing.  Sets the totals' update energy to zero and their power to
+    the bands' not due (the due ones add theirs).  ``flush`` (static): no new loads; every
+    band with time since its last update is due (Terrain.flush)."""
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        n = terrain.load_count[None]
+        w = 0.0
+        for m in range(n):
+            w += ti.max(0.0, -terrain.load_force[m][2])
+        t = terrain.totals[None]
+        power = 0.0
+        surf = ti.Vector([0, 0, 0, 0])
+        empty = ti.Vector([0, 0, 0, 0])
+        for b in ti.static(terrain.bands):
+            due = False
+            if ti.static(flush):
+                due = b.elapsed[None] > 0
+            else:
+                b.tick[None] += 1
+                b.elapsed[None] += 1
+                if w >= b.w_max[None]:
+                    b.w_max[None] = w
+                    for m in range(n):
+                        b.xy[m] = terrain.load_xy[m]
+                        b.force[m] = terrain.load_force[m]
+                        b.axis[m] = terrain.load_axis[m]
+                        b.half[m] = terrain.load_half[m]
+                    b.count[None] = n
+                    b.cap[None] = terrain.stress_cap[None]
+                due = b.tick[None] >= ti.static(b.period) or \
+                    ti.abs(w - b.w_last[None]) > ti.static(terrain.fast_load_change) * b.w_last[None]
+            b.work[0] = empty
+            b.sregion[None] = empty
+            b.cregion[None] = empty
+            if due:
+                b.tick[None] = 0
+                b.w_last[None] = b.w_max[None]
+                b.w_max[None] = -1.0
+                ss.func_box_region(b.xy, b.half, b.count[None], ti.static(b.reach), ti.static(terrain.origin[0]),
+                                   ti.static(terrain.origin[1]), ti.static(terrain.dx), ti.static(terrain.shape[0]),
+                                   ti.static(terrain.shape[1]), b.bbox, b.region)
+                s_u = ss.func_union(b.region[0], b.region[1])
+                c_u = ss.func_union(s_u, b.region[2])
+                b.work[0] = s_u
+                b.sregion[None] = s_u
+                b.cregion[None] = c_u
+                dt_b = b.elapsed[None] * dt
+                b.elapsed[None] = 0
+                b.dt[None] = dt_b
+                for kk in ti.static(range(b.k0, b.k1)):
+                    tau = terrain.tau[kk]
+                    terrain.fast_decay[kk] = ti.exp(-dt_b / tau) if tau > 0.0 else 0.0
+                b.power[None] = 0.0
+                surf = ss.func_union(surf, c_u)
+            else:
+                power += b.power[None]
+        terrain.totals[None] = ti.Vector([0.0, t[1], t[2], power])
+        # the surface is rebuilt where a band moved now or at the update before
+        terrain.surf_region[1] = ss.func_union(surf, terrain.surf_region[0])
+        terrain.surf_region[0] = surf
+
+
+@ti.func
+def func_fast_stress(terrain: ti.template()):
+    """Each due band's stress: direct sums on its own columns (c = 1) or on its coarse nodes."""
+    for b in ti.static(terrain.bands):
+        for g in ti.static(b.runs):
+            if ti.static(b.c == 1):
+                ss.func_stress_grid(g[0], g[1], g[2], g[3], ti.static(terrain.origin[0]), ti.static(terrain.origin[1]),
+                                    ti.static(terrain.dx), g[4], g[5], terrain.depth, b.xy, b.force, b.axis, b.half,
+                                    g[6], g[7], b.count, b.bbox, b.cap, b.work, terrain.sigma)
+            else:
+                ss.func_stress_coarse(g[0], g[1], g[2], ti.static(b.level_lanes), ti.static(terrain.origin[0]),
+                                      ti.static(terrain.origin[1]), ti.static(terrain.dx), b.c, b.z_first, b.h_level,
+                                      b.n_levels, b.xy, b.force, b.count, b.bbox, b.cap, b.sregion, b.coarse)
+
+
+@ti.func
+def func_fast_compact(terrain: ti.template()):
+    """Each due band's density law over its own interval, then the surface from the bands' heights."""
+    for b in ti.static(terrain.bands):
+        kc.func_compact_band(terrain.rho_ks, terrain.c_index, terrain.cs_index, terrain.sigma_k, terrain.sigma_s,
+                             terrain.fast_decay, ti.static(terrain.with_osr), terrain.law, terrain.osr_rho_s,
+                             terrain.osr_v_i, terrain.osr_l_y, terrain.osr_n, terrain.osr_lambda, terrain.osr_kappa,
+                             terrain.osr_kappa2, terrain.osr_p_per_sigma, b.k0, b.k1, b.index, b.c, b.z_first, b.h_level,
+                             b.n_levels,
+                             ti.static(terrain.cell_area), ti.static(terrain.origin[0]), ti.static(terrain.origin[1]),
+                             ti.static(terrain.dx), terrain.cutoff_by_k, b.dt, b.cregion, b.sregion, b.bbox,
+                             b.coarse, terrain.mass, terrain.sigma, terrain.rho, terrain.rho_p, terrain.sigma_yield,
+                             terrain.sigma_prev, terrain.sigma_peak, terrain.energy, terrain.energy_plastic,
+                             terrain.band_height, terrain.power, terrain.depth, terrain.totals, b.power)
+    kc.func_surface_from_bands(ti.static(terrain.base_z), terrain.surf_region, terrain.region, terrain.band_height,
+                               terrain.surface_offset, terrain.surface, terrain.surface_change)
+
+
+@ti.kernel
+def kernel_terrain_update_fast(terrain: ti.template(), contact: ti.template(), n_nodes: ti.i32, cap: ti.template(),
+                               dt: float):
+    """The fast update in one launch: the contact's load list (the terrain's ``load_*``
+    fields, as kernel_terrain_update) and its reach, the bands' schedule and load lists,
+    the due bands' stress and compaction, the surface, and (one soil) the berms."""
+    ct.func_loads_to_terrain(n_nodes, contact, cap, terrain.load_xy, terrain.load_force, terrain.load_axis,
+                             terrain.load_half, terrain.load_count, terrain.stress_cap)
+    func_terrain_prepare(terrain)
+    func_fast_schedule(terrain, dt, False)
+    func_fast_stress(terrain)
+    func_fast_compact(terrain)
+    func_terrain_displace(terrain, contact)
+
+
+@ti.kernel
+def kernel_fast_loads(terrain: ti.template(), contact: ti.template(), n_nodes: ti.i32, cap: ti.template(),
+                      dt: float):
+    """The fast update's first stage alone (the staged profile): schedule, loads, reach."""
+    ct.func_loads_to_terrain(n_nodes, contact, cap, terrain.load_xy, terrain.load_force, terrain.load_axis,
+                             terrain.load_half, terrain.load_count, terrain.stress_cap)
+    func_terrain_prepare(terrain)
+    func_fast_schedule(terrain, dt, False)
+
+
+@ti.kernel
+def kernel_fast_stress(terrain: ti.template()):
+    func_fast_stress(terrain)
+
+
+@ti.kernel
+def kernel_fast_compact(terrain: ti.template()):
+    func_fast_compact(terrain)
+
+
+@ti.kernel
+def kernel_terrain_flush(terrain: ti.template(), dt: float):
+    """The fast update's bands brought up to date without new loads: each band with time
+    since its last update applies its held load list over that time (Terrain.flush)."""
+    func_fast_schedule(terrain, dt, True)
+    func_fast_stress(terrain)
+    func_fast_compact(terrain)

@@ -7,6 +7,15 @@
 ``scm``: the Chrono SCM comparison case, a rigid wheel (R 0.330 m, b 0.212 m, 3 kN, 1 m/s,
 SCM slip 0.1) on SCM's demo soil over a 20 mm grid without the subsoil
 (configs/scenarios/scm_rigid_wheel.yaml), to set beside SCM's own timers.
+``reference`` and ``fast`` run with the scenario's ``stress.update`` (fast by default);
+``exact`` is the reference case with ``stress.update: exact`` (today's every-cell update).
+
+The accuracy contract of the fast update (after the timings; --no-contract leaves it
+out): the shortened reference case (tire.masses_per_plane=48, settle, 1 s of rolling) in
+exact and in fast mode on the same inputs, drawbar pull, torque, sinkage and rut (steady
+means) within 1 %, the total soil energy within 2 %, and per cell density_change,
+sigma_z_max and energy within 2 % of each field's largest value (CONTRACT;
+tests/test_fast_update.py holds the same numbers).
 The rolling phase is timed after a warm-up that compiles every kernel, so the numbers are
 the steady cost.  ``setup`` is the WheelRun's construction (fields, their set-up kernels),
 ``first`` the first interval of the run as users get it: both compile the kernels or load
@@ -17,7 +26,7 @@ stage columns come from the same intervals run again with the loads, stress and
 compaction launched separately and each stage waited for (WheelRun time_stages).
 
     python -m terratire.perf.bench_rolling [--threads 1 2] [--seconds 2.0] [--precision f32]
-                                           [--cases reference fast scm]
+                                           [--cases reference exact fast scm] [--no-contract]
 """
 from __future__ import annotations
 
@@ -28,8 +37,73 @@ from pathlib import Path
 from .common import print_table, write_results
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "configs" / "scenarios"
-CASES = {"reference": SCENARIOS / "rolling_ltx.yaml", "fast": SCENARIOS / "rolling_ltx_fast.yaml",
-         "scm": SCENARIOS / "scm_rigid_wheel.yaml"}
+CASES = {"reference": SCENARIOS / "rolling_ltx.yaml", "exact": SCENARIOS / "rolling_ltx.yaml",
+         "fast": SCENARIOS / "rolling_ltx_fast.yaml", "scm": SCENARIOS / "scm_rigid_wheel.yaml"}
+CASE_OVERRIDES = {"exact": ["stress.update=exact"]}
+# the fast update against the exact one (docs/model.md, Fast soil update): the steady means'
+# relative difference, the total soil energy's, and the per-cell fields' largest difference
+# over the field's largest value
+CONTRACT = {"fx_n": 0.01, "my_nm": 0.01, "sinkage_m": 0.01, "rut_depth_m": 0.01, "energy_j": 0.02,
+            "density_change": 0.02, "sigma_z_max": 0.02, "energy": 0.02}
+CONTRACT_CASE = ("rolling_ltx.yaml", 1.0, ["tire.masses_per_plane=48"])
+
+
+def run_shortened(scenario, roll_s, overrides, update):
+    """One wheel run of ``scenario`` (a path or a shipped name) on the current backend with
+    ``stress.update=update`` and its last phase cut to ``roll_s``: (steady means of the last
+    half of that phase, the soil's total energy, the terrain's fields, wall s)."""
+    from ..engine.config import load_scenario
+    from ..engine.drivers import apply_drivers
+    from ..engine.simulation import WHEEL_COLUMNS, WheelRun
+
+    path = SCENARIOS / scenario if not Path(scenario).exists() else Path(scenario)
+    sc, _ = load_scenario(path, list(overrides) + [f"stress.update={update}"])
+    run = WheelRun(sc)
+    t0 = time.perf_counter()
+    for p in range(sc.passes):
+        run.place(sc.phases[0].drivers)
+        for ph in sc.phases:
+            apply_drivers(run.tire, ph.drivers)
+            duration = roll_s if ph is sc.phases[-1] else ph.duration_s
+            for _ in range(max(1, int(round(duration / run.steps["terrain_dt"])))):
+                run.interval(p, ph.drivers)
+    fields = run.terrain.fields()
+    energy = run.terrain.totals_host()["energy_j"]
+    wall = time.perf_counter() - t0
+    table = run.recorder.table()
+    c = {name: i for i, name in enumerate(WHEEL_COLUMNS)}
+    rows = table[table[:, c["t_s"]] > run.t - 0.5 * roll_s + 1e-9]
+    means = {k: float(rows[:, c[k]].mean()) for k in ("fx_n", "my_nm", "rut_depth_m")}
+    means["sinkage_m"] = float(rows[:, [c["sinkage_left_m"], c["sinkage_right_m"], c["sinkage_belt_m"]]].mean())
+    return means, float(energy), fields, wall
+
+
+def contract_errors(exact, fast):
+    """The contract's measures (CONTRACT's keys) of ``fast`` against ``exact`` (run_shortened)."""
+    import numpy as np
+
+    out = {k: abs(fast[0][k] - exact[0][k]) / max(abs(exact[0][k]), 1e-12) for k in exact[0]}
+    out["energy_j"] = abs(fast[1] - exact[1]) / max(abs(exact[1]), 1e-12)
+    for key in ("density_change", "sigma_z_max", "energy"):
+        a, b = exact[2][key], fast[2][key]
+        out[key] = float(np.abs(b - a).max() / max(np.abs(a).max(), 1e-30))
+    out["mass_per_area"] = float(np.abs(fast[2]["mass_per_area"] - exact[2]["mass_per_area"]).max())
+    return out
+
+
+def contract(threads, precision, arch, scenario=CONTRACT_CASE[0], roll_s=CONTRACT_CASE[1],
+             overrides=CONTRACT_CASE[2]):
+    """The fast update against the exact one on a shortened case: a row of errors and limits."""
+    from ..engine import backend
+
+    backend.init(arch, threads, precision)
+    exact = run_shortened(scenario, roll_s, overrides, "exact")
+    fast = run_shortened(scenario, roll_s, overrides, "fast")
+    errors = contract_errors(exact, fast)
+    return {"scenario": scenario, "roll_s": roll_s, "overrides": list(overrides), "errors": errors,
+            "limits": CONTRACT, "holds": all(errors[k] <= v for k, v in CONTRACT.items()),
+            "wall_exact_s": exact[3], "wall_fast_s": fast[3],
+            "exact": exact[0] | {"energy_j": exact[1]}, "fast": fast[0] | {"energy_j": fast[1]}}
 
 
 def time_rolling(threads, precision, arch, seconds, overrides=(), case="reference"):
@@ -39,7 +113,8 @@ def time_rolling(threads, precision, arch, seconds, overrides=(), case="referenc
     from ..engine.simulation import WheelRun
 
     backend.init(arch, threads, precision)
-    sc, _ = load_scenario(CASES[case], [f"run.precision={precision}"] + list(overrides))
+    sc, _ = load_scenario(CASES[case], [f"run.precision={precision}"] + CASE_OVERRIDES.get(case, [])
+                          + list(overrides))
     t0 = time.perf_counter()
     run = WheelRun(sc)
     roll = sc.phases[-1].drivers
@@ -73,23 +148,38 @@ def time_rolling(threads, precision, arch, seconds, overrides=(), case="referenc
     wall_staged = time.perf_counter() - t0
     sim = n * run.steps["terrain_dt"]
     stages = [k for k in run.stage_s if k != "terrain"]
-    return {"case": case, "threads": threads, "precision": precision, "arch": arch, "sim_s": sim, "wall_s": wall,
+    return {"case": case, "threads": threads, "precision": precision, "arch": arch,
+            "update": run.terrain.update_mode if sc.coupling.terrain else None, "sim_s": sim, "wall_s": wall,
             "wall_per_sim": wall / sim, "staged_wall_per_sim": wall_staged / sim, "tire_dt_s": run.steps["dt"],
             "substeps_per_update": run.steps["n_sub"], "setup_s": setup, "first_interval_s": first,
             "stage_wall_per_sim": {k: (run.stage_s[k] - stages0[k]) / sim for k in stages}}
 
 
 def main(threads=(1, 2), precisions=("f32",), arch="cpu", seconds=2.0, out_dir=Path("perf/results"),
-         cases=("reference", "fast", "scm")):
+         cases=("reference", "exact", "fast", "scm"), with_contract=True):
     rows = [time_rolling(th, p, arch, seconds, case=c) for c in cases for p in precisions for th in threads]
     stages = list(rows[0]["stage_wall_per_sim"])
-    header = f"{'case':9s} {'prec':4s} {'thr':>3s} {'setup s':>7s} {'first s':>7s} {'wall/sim':>8s} {'staged':>8s} " \
-        + " ".join(f"{s[:12]:>12s}" for s in stages)
-    print_table(header, [f"{r['case']:9s} {r['precision']:4s} {r['threads']:3d} {r['setup_s']:7.2f} "
-                         f"{r['first_interval_s']:7.2f} {r['wall_per_sim']:8.2f} "
+    header = f"{'case':9s} {'update':6s} {'prec':4s} {'thr':>3s} {'setup s':>7s} {'first s':>7s} {'wall/sim':>8s} " \
+        f"{'staged':>8s} " + " ".join(f"{s[:12]:>12s}" for s in stages)
+    print_table(header, [f"{r['case']:9s} {str(r['update']):6s} {r['precision']:4s} {r['threads']:3d} "
+                         f"{r['setup_s']:7.2f} {r['first_interval_s']:7.2f} {r['wall_per_sim']:8.2f} "
                          f"{r['staged_wall_per_sim']:8.2f} "
                          + " ".join(f"{r['stage_wall_per_sim'][s]:12.3f}" for s in stages) for r in rows])
-    return write_results(out_dir, "rolling", rows, {"scenarios": {c: CASES[c].name for c in cases}})
+    speedups = {}
+    for c in cases:
+        by = {r["threads"]: r["wall_per_sim"] for r in rows if r["case"] == c and r["precision"] == precisions[0]}
+        if 1 in by and len(by) > 1:
+            speedups[c] = {th: by[1] / w for th, w in by.items() if th != 1}
+            print(f"{c}: " + ", ".join(f"{th} threads {s:.2f}x one" for th, s in speedups[c].items()))
+    meta = {"scenarios": {c: CASES[c].name for c in cases}, "speedup_over_one_thread": speedups}
+    if with_contract:
+        row = contract(max(threads), precisions[0], arch)
+        meta["contract"] = row
+        print(f"\nfast against exact, {row['scenario']} {' '.join(row['overrides'])}, {row['roll_s']} s rolling "
+              f"({'holds' if row['holds'] else 'FAILS'}):")
+        print_table(f"{'measure':16s} {'error':>9s} {'limit':>7s}",
+                    [f"{k:16s} {row['errors'][k]:9.2e} {v:7.2f}" for k, v in CONTRACT.items()])
+    return write_results(out_dir, "rolling", rows, meta)
 
 
 if __name__ == "__main__":
@@ -100,5 +190,6 @@ if __name__ == "__main__":
     ap.add_argument("--seconds", type=float, default=2.0)
     ap.add_argument("--out", type=Path, default=Path("perf/results"))
     ap.add_argument("--cases", nargs="+", choices=list(CASES), default=list(CASES))
+    ap.add_argument("--no-contract", action="store_true", help="leave out the fast-against-exact comparison")
     a = ap.parse_args()
-    main(a.threads, a.precision, a.arch, a.seconds, a.out, a.cases)
+    main(a.threads, a.precision, a.arch, a.seconds, a.out, a.cases, not a.no_contract)

@@ -1,0 +1,70 @@
+"""The fast soil update (``stress.update: fast``) against the exact one on the same inputs.
+
+The accuracy contract (issue 14; perf.bench_rolling.CONTRACT, docs/model.md "Fast soil
+update"): on a shortened reference case (the main job with 48 masses per plane, its
+settling and 1 s of rolling) drawbar pull, torque, sinkage and rut within 1 %, the soil's
+total energy within 2 %, and per cell density_change, sigma_z_max and energy within 2 % of
+each field's largest value; the same on another shipped wheel scenario.  Mass per column
+is exact (h = m / rho in both modes), and energy and power stay per cell.
+"""
+import numpy as np
+import pytest
+
+from terratire.engine import terrain as tt
+from terratire.perf.bench_rolling import CONTRACT, contract_errors, run_shortened
+
+
+def check_contract(errors):
+    bad = {k: f"{errors[k]:.3g} > {v}" for k, v in CONTRACT.items() if not errors[k] <= v}
+    assert not bad, f"fast update outside the contract: {bad} (all: {errors})"
+    assert errors["mass_per_area"] == 0.0
+
+
+def test_schedule_of_the_main_job():
+    """Bands by depth: every interval near the surface, every 8 below 0.2 m; the deepest
+    cells on nodes 2 columns apart; cells with footprint quadrature never coarse."""
+    top = [(k + 0.5) * 0.025 for k in range(20)]
+    quad = [(3, 10), (1, 4)] + [(1, 2)] * 3 + [(1, 1)] * 15
+    nus = [5.0] * 10 + [4.0] * 10
+    bands = tt.fast_schedule(top, quad, nus, 0.02, 0.025, 8, 8.0, 4)
+    assert bands[0][0] == 0 and bands[0][2] == 1
+    assert [b[2] for b in bands] == sorted(b[2] for b in bands)
+    assert bands[-1][2] == 8 and bands[-1][3] == 2
+    assert all(c == 1 for k0, k1, _, c in bands if k0 < 5)
+    assert sum(k1 - k0 for k0, k1, _, _ in bands) == 20
+
+
+@pytest.mark.slow
+def test_fast_update_holds_the_contract_on_the_reference_case(ti32):
+    exact = run_shortened("rolling_ltx.yaml", 1.0, ["tire.masses_per_plane=48"], "exact")
+    fast = run_shortened("rolling_ltx.yaml", 1.0, ["tire.masses_per_plane=48"], "fast")
+    check_contract(contract_errors(exact, fast))
+    # energy and power per cell: the fields add up to the totals
+    assert fast[2]["energy"].sum() == pytest.approx(fast[1], rel=1e-3)
+    assert np.abs(fast[2]["power"]).max() > 0.0
+
+
+@pytest.mark.slow
+def test_fast_update_holds_the_contract_when_cornering(ti32):
+    """cornering_ltx (10 deg slip angle, 2 deg camber, bulldozing) shortened the same way.
+    (multipass_rigid and lugged_rigid take the FFT path, which is always exact.)"""
+    exact = run_shortened("cornering_ltx.yaml", 1.0, ["tire.masses_per_plane=48"], "exact")
+    fast = run_shortened("cornering_ltx.yaml", 1.0, ["tire.masses_per_plane=48"], "fast")
+    check_contract(contract_errors(exact, fast))
+
+
+def test_one_band_every_interval_is_the_exact_update(ti32, monkeypatch):
+    """With every cell in one band updated every interval on every column, the fast
+    update's kernels reproduce the exact update bit for bit (the surface and depths to
+    the rounding of summing the cell heights band by band)."""
+    monkeypatch.setattr(tt, "FAST_MAX_PERIOD", 1)
+    monkeypatch.setattr(tt, "FAST_MAX_COARSE", 1)
+    case = ["tire.masses_per_plane=24", "terrain.length_m=1.5", "terrain.cells_per_column=8",
+            "phases.0.duration_s=0.06"]
+    exact = run_shortened("rolling_ltx.yaml", 0.06, case, "exact")
+    fast = run_shortened("rolling_ltx.yaml", 0.06, case, "fast")
+    for key in ("density", "sigma_z_max", "energy", "energy_plastic", "power"):
+        assert np.array_equal(exact[2][key], fast[2][key]), key
+    for key in ("surface_height", "cell_depth"):
+        assert np.allclose(exact[2][key], fast[2][key], rtol=0.0, atol=1e-6), key
+    assert fast[1] == exact[1]
