@@ -329,7 +329,7 @@ class StressOptions(Strict):
                             "power and mass per column are kept as in exact; the fields are brought up to date "
                             "when read. Held to exact by tests/test_fast_update.py: forces, sinkage and rut within "
                             "1 %, soil energy within 2 %, density change, peak stress and energy per cell within "
-                            "2 % of each field's largest value (docs/model.md, Fast soil update). The FFT path "
+                            "2 % of each field's largest value (docs/performance.md, Fast soil update). The FFT path "
                             "and updates from host loads (Terrain.update) are always exact")
     footprints: bool = Field(True, description="wheel runs, direct path: each tire node's reaction is spread "
                                                "over its footprint (its share of the tread width and its arc) "

@@ -65,7 +65,7 @@ def first_yield_stress(rho0: float, rho_ks: float, c: float, cs: float, sigma_k:
     return float(reference.first_yield_stress(rho0, rho_ks, c, cs, sigma_k, sigma_s))
 
 
-# The fast update's schedule (stress.update: fast; docs/model.md "Fast soil update"). A
+# The fast update's schedule (stress.update: fast; docs/performance.md "Fast soil update"). A
 # cell whose centre lies z below the surface sees a stress bulb about z wide, which a wheel
 # at 1 m/s crosses in z / (1 m/s): its band is updated every P terrain intervals dt, P the
 # largest power of two <= z FAST_PERIOD_S_PER_M / dt (at most FAST_MAX_PERIOD: the main
@@ -76,6 +76,9 @@ def first_yield_stress(rho0: float, rho_ks: float, c: float, cs: float, sigma_k:
 # takes density change and energy past 2 % of their largest values; coarse nodes from 4
 # columns' depth take them to 4 % (the layers at first yield are the sensitive ones).
 FAST_PERIOD_S_PER_M = 0.04
+# the bands are grouped for this terrain interval (the main job's); another interval keeps
+# the groups and gives each band the period of its top cell
+FAST_REFERENCE_DT_S = 0.002
 FAST_MAX_PERIOD = 8
 FAST_COARSE_DEPTHS = 8.0
 FAST_MAX_COARSE = 4
@@ -121,7 +124,8 @@ class FastBand:
     w_last, N: the total load of the last update's list),
     its box and regions (bbox; region: now, before, the one before; work, sregion,
     cregion: this update's stress and compaction regions, empty when not due); tick
-    (intervals since the last update, for the schedule, starting staggered), elapsed,
+    (intervals since the last update, for the schedule, starting staggered), period_now
+    (the period for the run's interval, Terrain._ensure_bands), elapsed,
     dt (s, the interval of the last update), power (W, the band's power total at its last
     update) and coarse (the nodes' sigma z^2).
     """
@@ -149,7 +153,7 @@ class FastBand:
         self.work = ti.Vector.field(4, ti.i32, 2)
         self.sregion = ti.Vector.field(4, ti.i32, ())
         self.cregion = ti.Vector.field(4, ti.i32, ())
-        self.tick, self.elapsed = ti.field(ti.i32, ()), ti.field(ti.i32, ())
+        self.tick, self.elapsed, self.period_now = (ti.field(ti.i32, ()) for _ in range(3))
         self.w_max, self.w_last, self.cap, self.dt, self.power = (ti.field(float, ()) for _ in range(5))
         self.coarse = ti.field(float, (nx // self.c + 2, ny // self.c + 2, self.n_levels)) if self.c > 1 \
             else ti.field(float, (1, 1, 1))
@@ -167,6 +171,7 @@ class FastBand:
         self.sregion[None] = [0, 0, 0, 0]
         self.cregion[None] = [0, 0, 0, 0]
         self.tick[None] = int(tick)
+        self.period_now[None] = self.period
 
 
 class Terrain(backend.StateBlock):
@@ -278,11 +283,13 @@ class Terrain(backend.StateBlock):
         if self.stress_method == "fft":
             self.fft = FFTStress(nx, ny, self.dx, centre_depths, self.nu_by_k, stress.kernel, self.info.real_np)
         # the fast update's depth bands (wheel runs, direct path; see fast_schedule)
-        # (made at the first update_from_contact, whose dt sets the bands' periods)
+        # (grouped for FAST_REFERENCE_DT_S; the first update's dt sets the bands' periods)
         self.update_mode = stress.update if self.stress_method == "direct" else "exact"
         self.bands: Tuple[FastBand, ...] = ()
-        self._centre_depths = centre_depths
+        self._fast_dt: Optional[float] = None
         self._band_heights_stale = True
+        if self.update_mode == "fast":
+            self._make_fast_blocks(centre_depths)
         self._pending_dt: Optional[float] = None
         self.load_xy, self.load_force = ks.load_fields(self.max_loads)   # SOA: see func_sum_loads
         self.load_axis, self.load_half = ks.footprint_fields(self.max_loads)
@@ -335,12 +342,10 @@ class Terrain(backend.StateBlock):
                     runs.append((k, k + 1, nu, *m))
         return runs
 
-    def _ensure_bands(self, dt: float) -> None:
-        """The fast update's bands and their fields, for terrain intervals of dt (once)."""
-        if self.update_mode != "fast" or self.bands:
-            return
+    def _make_fast_blocks(self, centre_depths) -> None:
+        """The fast update's bands and their fields."""
         nx, ny, nz = self.shape
-        self.bands = self._make_bands(self._centre_depths, dt)
+        self.bands = self._make_bands(centre_depths, FAST_REFERENCE_DT_S)
         self.band_height = ti.field(float, (nx, ny, len(self.bands)))
         self.band_of_k = ti.field(ti.i32, nz)
         self.band_of_k.from_numpy(np.array([next(b for b, band in enumerate(self.bands) if band.k0 <= k < band.k1)
@@ -351,7 +356,16 @@ class Terrain(backend.StateBlock):
                                              dtype=self.info.real_np))
         self.surf_region = ti.Vector.field(4, ti.i32, 2)
         self.fast_load_change = float(FAST_LOAD_CHANGE)
-        self._reset_bands()
+
+    def _ensure_bands(self, dt: float) -> None:
+        """The bands' periods for terrain intervals of dt: P of the band's top cell (set in
+        fields, so that another dt does not recompile)."""
+        if not self.bands or dt == self._fast_dt:
+            return
+        for band in self.bands:
+            z = (band.k0 + 0.5) * self.h0
+            band.period_now[None] = _pow2_floor(z * FAST_PERIOD_S_PER_M / float(dt), FAST_MAX_PERIOD)
+        self._fast_dt = float(dt)
 
     def _make_bands(self, centre_depths, dt: float) -> Tuple[FastBand, ...]:
         """The fast update's bands (fast_schedule) with their stress tasks: the stress groups'
@@ -405,6 +419,7 @@ class Terrain(backend.StateBlock):
     def _reset_bands(self) -> None:
         """The fast update's state: no held loads, staggered schedules, heights from rho."""
         self._pending_dt = None
+        self._fast_dt = None
         for b, band in enumerate(self.bands):
             band.reset(band.period - 1 - b % band.period)
         if self.bands:

@@ -302,7 +302,7 @@ def func_stress_grid(
 def func_stress_coarse(
     # Model:
     nu: float, q: ti.template(), cutoff_f: float, lanes: ti.template(),
-    # Grid (coarse: a node every ``c`` columns, static; node (I, J) sits on column (c I, c J)),
+    # Grid (coarse: a node every ``c`` columns, static; node (ic, jc) sits on column (c ic, c jc)),
     # its levels: n_levels depths from z_first, h apart (static):
     origin_x: float, origin_y: float, spacing: float, c: ti.template(), z_first: ti.template(), h: ti.template(),
     n_levels: ti.template(),
@@ -324,9 +324,9 @@ def func_stress_coarse(
     n_loads = count_in[None]
     u = region_in[None]
     margin = 1.5 * c * spacing
-    for I, J in ti.ndrange((u[0] // c, (u[1] + c - 1) // c + 1), (u[2] // c, (u[3] + c - 1) // c + 1)):
-        x = origin_x + (c * I + 0.5) * spacing
-        y = origin_y + (c * J + 0.5) * spacing
+    for ic, jc in ti.ndrange((u[0] // c, (u[1] + c - 1) // c + 1), (u[2] // c, (u[3] + c - 1) // c + 1)):
+        x = origin_x + (c * ic + 0.5) * spacing
+        y = origin_y + (c * jc + 0.5) * spacing
         ox = ti.max(0.0, ti.max(bb[0] - x, x - bb[1]))
         oy = ti.max(0.0, ti.max(bb[2] - y, y - bb[3]))
         off = ti.sqrt(ox * ox + oy * oy)
@@ -340,7 +340,7 @@ def func_stress_coarse(
                     s = ti.min(s, cap)
             for lane in ti.static(range(lanes)):
                 if ti.static(m0 + lane < n_levels):
-                    coarse_out[I, J, m0 + lane] = s[lane] * z[lane] * z[lane]
+                    coarse_out[ic, jc, m0 + lane] = s[lane] * z[lane] * z[lane]
 
 
 @ti.func
@@ -348,15 +348,15 @@ def func_interpolate(i, j, depth, c: ti.template(), z_first: ti.template(), h: t
                      n_levels: ti.template(), coarse_in: ti.template()):
     """sigma at column (i, j) and ``depth`` from the nodes of func_stress_coarse: bilinear
     across the columns, linear in depth between levels (clamped to them), of sigma z^2."""
-    I = i // c
-    J = j // c
-    tx = (i - c * I) / c
-    ty = (j - c * J) / c
+    ic = i // c
+    jc = j // c
+    tx = (i - c * ic) / c
+    ty = (j - c * jc) / c
     t = ti.min(ti.max((depth - z_first) / h, 0.0), n_levels - 1.0)
     m = ti.min(ti.cast(ti.floor(t), ti.i32), n_levels - 2)
     w = t - m
-    g0 = ((1.0 - tx) * ((1.0 - ty) * coarse_in[I, J, m] + ty * coarse_in[I, J + 1, m])
-          + tx * ((1.0 - ty) * coarse_in[I + 1, J, m] + ty * coarse_in[I + 1, J + 1, m]))
-    g1 = ((1.0 - tx) * ((1.0 - ty) * coarse_in[I, J, m + 1] + ty * coarse_in[I, J + 1, m + 1])
-          + tx * ((1.0 - ty) * coarse_in[I + 1, J, m + 1] + ty * coarse_in[I + 1, J + 1, m + 1]))
+    g0 = ((1.0 - tx) * ((1.0 - ty) * coarse_in[ic, jc, m] + ty * coarse_in[ic, jc + 1, m])
+          + tx * ((1.0 - ty) * coarse_in[ic + 1, jc, m] + ty * coarse_in[ic + 1, jc + 1, m]))
+    g1 = ((1.0 - tx) * ((1.0 - ty) * coarse_in[ic, jc, m + 1] + ty * coarse_in[ic, jc + 1, m + 1])
+          + tx * ((1.0 - ty) * coarse_in[ic + 1, jc, m + 1] + ty * coarse_in[ic + 1, jc + 1, m + 1]))
     return ((1.0 - w) * g0 + w * g1) / (depth * depth)

@@ -13,10 +13,11 @@ The functions keep their flat, commented parameter lists (what each reads and wr
 the block's fields are bound here. Grid geometry (origin, spacing, reach, the nu groups)
 is read from the block at compile time: it is fixed for the life of a Terrain.
 
-``kernel_terrain_update_fast`` is the fast update (``stress.update: fast``, docs/model.md
-"Fast soil update"): the cells are split into depth bands (engine.terrain.FastBand), each
-updated every ``period`` intervals from the load list of the interval of its largest load,
-the deepest ones summed on coarser columns and interpolated.
+``kernel_terrain_update_fast`` is the fast update (``stress.update: fast``,
+docs/performance.md "Fast soil update"): the cells are split into depth bands
+(engine.terrain.FastBand), each updated every ``period`` intervals from the load list of
+the interval of its largest load, the deepest ones summed on coarser columns and
+interpolated.
 """
 import taichi as ti
 
@@ -154,7 +155,7 @@ def func_fast_schedule(terrain: ti.template(), dt, flush: ti.template()):
                         b.half[m] = terrain.load_half[m]
                     b.count[None] = n
                     b.cap[None] = terrain.stress_cap[None]
-                due = b.tick[None] >= ti.static(b.period) or \
+                due = b.tick[None] >= b.period_now[None] or \
                     ti.abs(w - b.w_last[None]) > ti.static(terrain.fast_load_change) * b.w_last[None]
             b.work[0] = empty
             b.sregion[None] = empty
@@ -209,8 +210,8 @@ def func_fast_compact(terrain: ti.template()):
         kc.func_compact_band(terrain.rho_ks, terrain.c_index, terrain.cs_index, terrain.sigma_k, terrain.sigma_s,
                              terrain.fast_decay, ti.static(terrain.with_osr), terrain.law, terrain.osr_rho_s,
                              terrain.osr_v_i, terrain.osr_l_y, terrain.osr_n, terrain.osr_lambda, terrain.osr_kappa,
-                             terrain.osr_kappa2, terrain.osr_p_per_sigma, b.k0, b.k1, b.index, b.c, b.z_first, b.h_level,
-                             b.n_levels,
+                             terrain.osr_kappa2, terrain.osr_p_per_sigma, b.k0, b.k1, b.index, b.c, b.z_first,
+                             b.h_level, b.n_levels,
                              ti.static(terrain.cell_area), ti.static(terrain.origin[0]), ti.static(terrain.origin[1]),
                              ti.static(terrain.dx), terrain.cutoff_by_k, b.dt, b.cregion, b.sregion, b.bbox,
                              b.coarse, terrain.mass, terrain.sigma, terrain.rho, terrain.rho_p, terrain.sigma_yield,

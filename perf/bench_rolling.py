@@ -40,7 +40,7 @@ SCENARIOS = Path(__file__).resolve().parent.parent / "configs" / "scenarios"
 CASES = {"reference": SCENARIOS / "rolling_ltx.yaml", "exact": SCENARIOS / "rolling_ltx.yaml",
          "fast": SCENARIOS / "rolling_ltx_fast.yaml", "scm": SCENARIOS / "scm_rigid_wheel.yaml"}
 CASE_OVERRIDES = {"exact": ["stress.update=exact"]}
-# the fast update against the exact one (docs/model.md, Fast soil update): the steady means'
+# the fast update against the exact one (docs/performance.md, Fast soil update): the steady means'
 # relative difference, the total soil energy's, and the per-cell fields' largest difference
 # over the field's largest value
 CONTRACT = {"fx_n": 0.01, "my_nm": 0.01, "sinkage_m": 0.01, "rut_depth_m": 0.01, "energy_j": 0.02,

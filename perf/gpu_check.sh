@@ -37,7 +37,10 @@ timeout 60 python -m terratire.perf.bench_stress_fft --arch "$ARCH" --threads 1 
 timeout 40 python -m terratire.perf.bench_compaction --arch "$ARCH" --threads 1 --precision f32 f64 --quick --out "$OUT" \
     > "$OUT/compaction.txt" 2>&1
 timeout 60 python -m terratire.perf.bench_tire --arch "$ARCH" --nm 100 --precision f32 --steps 2000 --out "$OUT" > "$OUT/tire.txt" 2>&1
-timeout 60 python -m terratire.perf.bench_rolling --arch "$ARCH" --threads 1 --seconds 0.5 --out "$OUT" > "$OUT/rolling.txt" 2>&1
+# the main job in fast and exact mode, the fast preset and the SCM case; the fast-against-exact
+# contract is left out here (tests/test_fast_update.py and bench rolling on the CPU hold it)
+timeout 90 python -m terratire.perf.bench_rolling --arch "$ARCH" --threads 1 --seconds 0.5 --no-contract --out "$OUT" \
+    > "$OUT/rolling.txt" 2>&1
 python - "$OUT" "$ARCH" <<'PY' | tee "$OUT/table.txt"
 import json, sys
 from pathlib import Path

@@ -1,5 +1,7 @@
 """Thread-scaling figure from the benchmarks' JSON: speedup and parallel efficiency against
-threads, with the ideal line, for every case that was run with more than one thread count.
+threads, with the ideal line, for every case that was run with more than one thread count:
+the stress and compaction kernels beside the rolling runs (the main job, its exact update,
+the fast preset, the SCM case) of bench rolling.
 
     python -m terratire.perf.scaling_plot [--results perf/results]      # writes perf/results/scaling.png
 """
@@ -37,10 +39,13 @@ def series(results: Path):
     f = results / "bench_rolling.json"
     if f.is_file():
         rows = json.loads(f.read_text())["rows"]
+        names = {"reference": "main job (rolling_ltx)", "exact": "main job, exact update",
+                 "fast": "fast preset (rolling_ltx_fast)", "scm": "SCM case (no subsoil)"}
         for case, prec in sorted({(r.get("case", "reference"), r["precision"]) for r in rows}):
             pts = sorted((r["threads"], 1.0 / r["wall_per_sim"]) for r in rows
                          if r["precision"] == prec and r.get("case", "reference") == case)
-            out.append((f"{case} rolling run {prec}", pts))
+            update = next((r.get("update") for r in rows if r.get("case", "reference") == case), None)
+            out.append((f"{names.get(case, case)}{', ' + update if update else ''} {prec}", pts))
     return [(label, pts) for label, pts in out if len(pts) > 1]
 
 

@@ -1,7 +1,7 @@
 """The fast soil update (``stress.update: fast``) against the exact one on the same inputs.
 
-The accuracy contract (issue 14; perf.bench_rolling.CONTRACT, docs/model.md "Fast soil
-update"): on a shortened reference case (the main job with 48 masses per plane, its
+The accuracy contract (issue 14; perf.bench_rolling.CONTRACT, docs/performance.md "Fast
+soil update"): on a shortened reference case (the main job with 48 masses per plane, its
 settling and 1 s of rolling) drawbar pull, torque, sinkage and rut within 1 %, the soil's
 total energy within 2 %, and per cell density_change, sigma_z_max and energy within 2 % of
 each field's largest value; the same on another shipped wheel scenario.  Mass per column
