@@ -12,6 +12,11 @@ the FFT path of engine.stress_fft: ``stress.method``, chosen by
 :func:`choose_stress_method` under ``auto``) + one compaction launch over the columns in
 reach; :meth:`Terrain.update_from_contact` does a wheel run's whole update, the contact's
 load list included, in one launch (kernels.terrain_update).  Nothing is copied to the host.
+With ``stress.update: fast`` (the default; direct path) that launch updates the cells in
+depth bands (:class:`FastBand`, :func:`fast_schedule`), each at its own period from the
+load list of its interval's largest load, the deepest on coarse nodes; :meth:`flush`
+brings them up to date before the host views read the fields (docs/performance.md, "Fast
+soil update").
 
 Re-exported here: :func:`subsoil_stress` and :func:`subsoil_stress_map`, the NumPy-in/NumPy-out
 public stress functions (points, and a force map by FFT), from engine.stress_api.
