@@ -67,4 +67,6 @@ def test_one_band_every_interval_is_the_exact_update(ti32, monkeypatch):
         assert np.array_equal(exact[2][key], fast[2][key]), key
     for key in ("surface_height", "cell_depth"):
         assert np.allclose(exact[2][key], fast[2][key], rtol=0.0, atol=1e-6), key
-    assert fast[1] == exact[1]
+    # the soil's energy total is a running sum that two threads add up in either order
+    # (docs/outputs.md, determinism): equal to f32 rounding, not bit for bit
+    assert fast[1] == pytest.approx(exact[1], rel=1e-6)
