@@ -155,6 +155,7 @@ def test_limits_density_memory_and_elastic_reloading(ti64):
     assert apply(t, sigma_of(800e3))[0, 0, 0] == pytest.approx(RHO_S / (N_VCL - LAM * math.log(800.0)), rel=1e-12)
 
 
+@pytest.mark.slow
 def test_a_later_run_keeps_the_stress_memory(ti64):
     """load_state (a run's fields.npz) restores the memory from rho_p alone: reloading below
     the earlier peak is elastic, beyond it the first-loading line takes over."""
@@ -204,6 +205,7 @@ def test_energy_of_a_load_unload_cycle_is_its_plastic_work(ti64):
     assert loop > 0 and cycle["energy_plastic_j"] == pytest.approx(loop, rel=1e-4)
 
 
+@pytest.mark.slow
 def test_plate_load_through_the_terrain_is_the_single_cell_law(ti64):
     """A uniform plate (one load per column over the middle of a 9 x 9 grid, ramped up and
     down): every cell's density is the reference law driven by the p of its own sigma_z,

@@ -30,6 +30,7 @@ def test_scenario_holds_the_scm_case():
     assert float(reference.slip_ratio(omega, sc.tire.unloaded_radius_m, 1.0)) == pytest.approx(1 / 11, abs=1e-7)
 
 
+@pytest.mark.slow
 def test_scm_case_rolls(tmp_path):
     """0.1 s of settling and 0.3 s of rolling: the wheel carries 3 kN at the slip it was given,
     sinks and pulls."""

@@ -23,6 +23,7 @@ def _shipped_sandy_between_fit_points():
     return soil, grid, err
 
 
+@pytest.mark.slow
 def test_shipped_sandy_loam_follows_its_bekker_curve_between_the_fit_points(ti64):
     """The independent check (pressures between the fit points) holds the fit's recorded error.
     It is 6.4 %, not the 5 % asked: see the xfail below."""

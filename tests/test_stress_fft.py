@@ -108,6 +108,7 @@ def test_cell_kernel_matches_newmark_and_removes_the_overshoot(ti64):
     assert s_point[0] > 1.5 * p          # 2.1 p: the overshoot the cell kernel removes
 
 
+@pytest.mark.slow
 def test_off_centre_loads_keep_force_and_centroid(ti64):
     """Loads between column centres go to the four nearest columns: deep down the stress
     matches direct summation of the point loads, and each layer carries the whole load."""

@@ -275,6 +275,7 @@ def _state(sim):
     return out
 
 
+@pytest.mark.slow
 def test_a_rewound_run_equals_a_fresh_one_bit_for_bit_and_compiles_nothing(arch):
     from terratire.engine import backend
     from terratire.engine.simulation import WheelRun, run_wheel

@@ -54,6 +54,7 @@ def test_shear_stays_in_envelope_and_bulldozing_needs_a_slip_angle(repo, tmp_pat
     assert np.all(np.linalg.norm(tau, axis=-1) <= limit * (1 + 1e-9))
 
 
+@pytest.mark.slow
 def test_bulldozing_and_the_shear_envelope_at_a_slip_angle_quick(repo, tmp_path):
     """Quick tier of the test above: 20 deg only, with and without bulldozing, a shorter roll."""
     common = ["tire=rigid_1372x305", "drivers.camber_deg=0", "coupling.terrain=false", "drivers.slip_angle_deg=20",
@@ -111,6 +112,7 @@ def test_ltx_drawbar_pull_torque_and_sinkage_trends(repo, tmp_path):
     assert res[6000.0, 0.0]["sinkage_m"] > res[2000.0, 0.0]["sinkage_m"]
 
 
+@pytest.mark.slow
 def test_ltx_pulls_and_needs_more_torque_with_slip_quick(repo, tmp_path):
     """Quick tier of the trends test: the deformable LTX (Nm = 48) at 4 kN, towed and at 15 % slip."""
     res = {}
