@@ -280,7 +280,10 @@ def test_a_real_run_stopped_by_a_signal_keeps_its_rows(tmp_path, sig, rc):
     out = tmp_path / "run"
     args = [sys.executable, "-m", "terratire", "run", SETTLE, "--threads", "1", "--set", "terrain.spacing_m=0.05",
             "--set", "phases.0.duration_s=60", "--out", str(out)]
-    p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # SIGINT back to its default in the child: a shell's background job (a CI script run
+    # with &) starts with SIGINT ignored, and Python then never raises KeyboardInterrupt
+    p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     err = []
     reader = threading.Thread(target=lambda: err.extend(iter(lambda: p.stderr.read(1), "")), daemon=True)
     reader.start()

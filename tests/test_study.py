@@ -398,7 +398,10 @@ def test_ctrl_c_on_a_local_cluster_study_leaves_consistent_results_and_the_rerun
     path.write_text(yaml.safe_dump(data))
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "terratire", "sweep", str(path), "--workers", "2", "--threads", "1", "--out", str(out)]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    # SIGINT back to its default in the child: a shell's background job (a CI script run
+    # with &) starts with SIGINT ignored, and Python then never raises KeyboardInterrupt
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         deadline = time.time() + 240
         while time.time() < deadline and not ((out / "results.csv").is_file() and len(rows_of(out)) >= 2):
@@ -458,9 +461,10 @@ def test_scheduler_flag_runs_on_a_scheduler_and_worker_started_apart(repo, tmp_p
                 os.killpg(p.pid, signal.SIGKILL)
 
 
-def test_docs_studies_md_key_tables_match_the_models():
-    """docs/studies.md's key tables come from the study models (python -m terratire.engine.study)."""
-    text = st.DOCS_PATH.read_text(encoding="utf-8")
+def test_docs_studies_md_key_tables_match_the_models(repo):
+    """docs/studies.md's key tables come from the study models (python -m terratire.engine.study).
+    Read from the checkout: an installed package carries no docs/."""
+    text = (repo / "docs" / "studies.md").read_text(encoding="utf-8")
     assert st.docs_text(text) == text, "run python -m terratire.engine.study"
     for model in (st.Study, st.Axis, st.Range):
         assert all(f.description for f in model.model_fields.values())
