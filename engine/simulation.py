@@ -422,7 +422,7 @@ class WheelRun:
         has it now: from the axle's position at the window's start to one column behind the
         rearmost node still in contact (the soil there has been left by the whole contact
         patch, rebound included). None without rows in the window."""
-        window = self.sc.steady_window_s or 0.5 * self.sc.phases[-1].duration_s
+        window = steady_window(self.sc)
         rows = steady_rows(self.recorder.table(), self.t, window)
         if len(rows) == 0:
             return None
@@ -457,7 +457,7 @@ class WheelRun:
         if not self.sc.coupling.terrain or self.contact.law == LAWS["penalty"] or track is None:
             return {}
         law = contact_parameters(self.sc.soil, self.sc.contact, self.sc.tire, self.sc.terrain)
-        window = self.sc.steady_window_s or 0.5 * self.sc.phases[-1].duration_s
+        window = steady_window(self.sc)
         rates = contact_work_rates(steady_rows(self.recorder.table(), self.t, window), WHEEL_COLUMNS)
         return soil_balance(fields if fields is not None else self.fields(), law, *track,
                             contact_surface="berm" if self.one_soil else "flat", rates=rates)
@@ -536,6 +536,11 @@ class WheelRun:
         return self
 
 
+def steady_window(sc: WheelScenario) -> float:
+    """The steady window's length, s: ``steady_window_s``, by default half the last phase."""
+    return sc.steady_window_s or 0.5 * sc.phases[-1].duration_s
+
+
 def steady_rows(table: np.ndarray, t_end: float, window_s: float) -> np.ndarray:
     """The rows of a wheel time series in the steady window (t_end - window, t_end]."""
     t = table[:, WHEEL_COLUMNS.index("t_s")]
@@ -569,7 +574,7 @@ def run_wheel(sc: WheelScenario, source: str = "<scenario>", quiet: bool = True,
     elif sim.sc is not sc:
         raise ValueError("run_wheel: sim was built for another scenario (call sim.rewind(sc) first)")
     res = sim.run()
-    window = sc.steady_window_s or 0.5 * sc.phases[-1].duration_s
+    window = steady_window(sc)
     passes = []
     for p, t_end in enumerate(res["pass_ends"]):
         rec = steady_means(res["timeseries"], t_end, window)

@@ -267,6 +267,13 @@ def func_wong_rebound(z_u, k, n, k0, a_u, plastic):
 
 
 @ti.func
+def func_wong_rut(z_u, k, n, k0, a_u, plastic):
+    """The rut a Bekker column keeps after Wong's rebound from its largest sinkage z_u,
+    z_u - min(z_u, rebound) (m, >= 0); reference.bekker_rut."""
+    return z_u - ti.min(z_u, func_wong_rebound(z_u, k, n, k0, a_u, plastic))
+
+
+@ti.func
 def func_grahn_modulus(k, rate, v_ref, a):
     """Grahn's modulus k (rate / v_ref)^a above the reference penetration speed v_ref, k below;
     reference.grahn_modulus."""

@@ -87,9 +87,7 @@ def func_bekker_rut(surface, lowest, prm_k, prm_n, prm_k0, prm_au, plastic, law:
     after Wong's elastic rebound (0 for the penalty law)."""
     rut = 0.0
     if ti.static(law != 0):
-        z_u = ti.max(0.0, surface - lowest)
-        rebound = ct.func_wong_rebound(z_u, prm_k, prm_n, prm_k0, prm_au, plastic)
-        rut = z_u - ti.min(z_u, rebound)
+        rut = ct.func_wong_rut(ti.max(0.0, surface - lowest), prm_k, prm_n, prm_k0, prm_au, plastic)
     return rut
 
 

@@ -36,13 +36,6 @@ def func_column_sinkage(H, lowest):
 
 
 @ti.func
-def func_plastic_rut(z_u, prm):
-    """The rut r_b a Bekker column keeps after Wong's rebound from z_u (m, >= 0)."""
-    rebound = ct.func_wong_rebound(z_u, prm.k, prm.n, prm.k0, prm.a_u, prm.plastic)
-    return z_u - ti.min(z_u, rebound)
-
-
-@ti.func
 def func_find_berm(i, j, s: ti.template(), axis: ti.template(), lo, hi, origin, spacing, berm_in: ti.template(),
                    lowest_in: ti.template()):
     """Index along the lateral ``axis`` of the first column from (i, j) in direction s (+1 or
@@ -125,7 +118,7 @@ def func_displace(
             settle = 0.0
             for k in range(nz):
                 settle += h0 - mass_in[i, j, k] / rho_p_in[i, j, k]
-            d_new = ti.max(0.0, func_plastic_rut(z_u, prm) - settle)
+            d_new = ti.max(0.0, ct.func_wong_rut(z_u, prm.k, prm.n, prm.k0, prm.a_u, prm.plastic) - settle)
             delta = d_new - displaced_io[i, j]
             if delta != 0.0:
                 sides = berm_from_io[i, j]
