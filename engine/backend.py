@@ -42,6 +42,10 @@ class BackendInfo:
         real_np: NumPy dtype matching ``precision``.
         generation: incremented by every :func:`init`; fields of an older generation
             are invalid.
+        cfg_optimization: Taichi's control-flow optimisation was on when the kernels were
+            compiled.  ``TI_CFG_OPTIMIZATION=0`` (the CLI's --quick-compile; the test suite)
+            turns it off: the main job compiles about 2.4x faster and steps 25-60 %
+            slower, with the same results to rounding (docs/performance.md, Compile time).
     """
 
     arch: str
@@ -50,6 +54,7 @@ class BackendInfo:
     precision: str
     real_np: type
     generation: int
+    cfg_optimization: bool = True
 
 
 _current: Optional[BackendInfo] = None
@@ -150,6 +155,7 @@ def init(arch: str = "cpu", threads: Optional[int] = None, precision: str = "f64
         precision=precision,
         real_np=np.float64 if precision == "f64" else np.float32,
         generation=_generation,
+        cfg_optimization=bool(ti.lang.impl.current_cfg().cfg_optimization),
     )
     return _current
 

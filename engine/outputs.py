@@ -283,6 +283,7 @@ def meta_record(info, sim_time_s: float, wall_time_s: float, scenario: str, extr
         "arch": info.arch,
         "threads": info.threads,
         "precision": info.precision,
+        "cfg_optimization": info.cfg_optimization,
         "sim_time_s": sim_time_s,
         "wall_time_s": wall_time_s,
         "real_time_factor": wall_time_s / sim_time_s if sim_time_s > 0 else None,

@@ -87,6 +87,15 @@ def _common_run_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="dotted.key=value",
                    help="override any config key, e.g. --set terrain.spacing_m=0.02 (repeatable)")
     p.add_argument("--quiet", action="store_true", help="no progress bar or summary screen")
+    _quick_compile_flag(p)
+
+
+def _quick_compile_flag(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--quick-compile", action="store_true",
+                   help="compile the kernels about 2.4x faster (the main job's first interval about 65 s instead of "
+                        "160 s on one thread of the 2-core development VM) for a 25-60%% slower steady step: "
+                        "skips Taichi's control-flow optimisation (TI_CFG_OPTIMIZATION=0); for short runs of "
+                        "new scenarios (perf/bench_compile.py)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -124,6 +133,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--checkpoint-every", type=float, metavar="SECONDS",
                    help="go on checkpointing this often (default: the interrupted run's period)")
     p.add_argument("--quiet", action="store_true", help="no progress bar or summary screen")
+    _quick_compile_flag(p)
 
     p = sub.add_parser("plot", help="redraw the figures of a run directory",
                        description="Redraw every figure of a finished run from its files.",
@@ -175,6 +185,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--retry-failed", action="store_true", help="on resume, run the failed points again too")
     p.add_argument("--arch", choices=["cpu", "cuda", "auto"], help="compute backend of every point")
     p.add_argument("--precision", choices=["f32", "f64"], help="floating-point precision of every point")
+    _quick_compile_flag(p)
     p.add_argument("--out", type=Path, default=None,
                    help="sweep folder (default: runs/study_<name> for a study, so a rerun resumes; a new "
                         "runs/sweep_<timestamp>-<n> for --vary)")
@@ -188,6 +199,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quick", action="store_true", help="coarser tire (Nm = 48) and fewer points")
     p.add_argument("--threads", type=int, help="CPU threads")
     p.add_argument("--cases", nargs="+", help="subset of cases (default all)")
+    _quick_compile_flag(p)
 
     p = sub.add_parser("calibrate", help="fit a tire's element stiffness to a load-deflection curve",
                        description="Fit the per-element rim stiffness scale of a lumped 3-layer tire so that "
@@ -533,6 +545,8 @@ def _main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     # Taichi prints a banner on stdout at import; keep stdout for results.
     os.environ.setdefault("TI_LOG_LEVEL", "error")
+    if getattr(args, "quick_compile", False):   # ti.init reads it; sweep and study workers inherit it
+        os.environ["TI_CFG_OPTIMIZATION"] = "0"
     with contextlib.redirect_stdout(io.StringIO()):
         import taichi  # noqa: F401
     from .engine.backend import BackendError

@@ -52,6 +52,7 @@ def test_plate_run_directory(plate_run):
     for key in ("terratire_version", "git_commit", "arch", "threads", "precision", "sim_time_s",
                 "wall_time_s", "real_time_factor"):
         assert key in meta
+    assert meta["cfg_optimization"] is False          # the suite compiles as --quick-compile does (conftest)
     assert meta["real_time_factor"] == pytest.approx(meta["wall_time_s"] / meta["sim_time_s"])
     import yaml
 
@@ -64,6 +65,23 @@ def test_plate_run_directory(plate_run):
             assert key in f.files
         assert f["density"].shape == (20, 20, 10)
         assert np.all(f["density"] >= f["density_initial"] - 1e-9)
+
+
+def test_quick_compile_flag_turns_off_taichis_control_flow_optimisation(monkeypatch, tmp_path, capsys):
+    """--quick-compile sets TI_CFG_OPTIMIZATION=0 before Taichi starts (so sweep and study
+    workers inherit it), and the backend reports the setting Taichi compiled with: off under
+    it, on without it (Taichi's default)."""
+    import os
+
+    from terratire.engine import backend
+
+    monkeypatch.delenv("TI_CFG_OPTIMIZATION", raising=False)
+    assert main(["run", str(tmp_path / "missing.yaml"), "--quick-compile", "--quiet"]) == 2   # no file: exit 2
+    assert os.environ["TI_CFG_OPTIMIZATION"] == "0"
+    assert backend.init("cpu", 1, "f32").cfg_optimization is False
+    monkeypatch.delenv("TI_CFG_OPTIMIZATION")
+    assert backend.init("cpu", 1, "f32").cfg_optimization is True
+    capsys.readouterr()
 
 
 def test_plate_physics(plate_run):
