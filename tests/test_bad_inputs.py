@@ -440,7 +440,8 @@ def stub_run(monkeypatch):
     from terratire.engine import backend, runner
 
     monkeypatch.setattr(backend, "init", lambda *a, **k: types.SimpleNamespace(arch="cpu", threads=1,
-                                                                              precision="f64"))
+                                                                              precision="f64",
+                                                                              cfg_optimization=True))
 
     def simulate(sc, source, quiet):
         return runner.Simulated(["t_s"], np.zeros((2, 1)), {"x": np.zeros(3)}, {"stand_in": True}, 1.0, 0.1, 2)

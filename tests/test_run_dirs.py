@@ -29,7 +29,8 @@ SETTLE = "settle_ltx"
 @pytest.fixture
 def no_backend(monkeypatch):
     monkeypatch.setattr(backend, "init", lambda *a, **k: types.SimpleNamespace(arch="cpu", threads=1,
-                                                                              precision="f64"))
+                                                                              precision="f64",
+                                                                              cfg_optimization=True))
 
 
 def _stub(monkeypatch, kind, simulate):
