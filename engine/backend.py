@@ -44,8 +44,9 @@ class BackendInfo:
             are invalid.
         cfg_optimization: Taichi's control-flow optimisation was on when the kernels were
             compiled.  ``TI_CFG_OPTIMIZATION=0`` (the CLI's --quick-compile; the test suite)
-            turns it off: the main job compiles about 2.4x faster and steps 25-60 %
-            slower, with the same results to rounding (docs/performance.md, Compile time).
+            turns it off, and then a wheel run launches its interval as two smaller kernels
+            (engine.simulation.interval_launch): the main job compiles about 5x faster, with
+            the same results to rounding (docs/performance.md, Compile time).
     """
 
     arch: str

@@ -48,6 +48,25 @@ CHECK_EVERY = 25
 # (kernels.wheel_interval), the others the parts launched apart (the staged profile, a GPU)
 STAGES = ("interval", "tire_contact", "terrain", "loads", "stress", "compaction", "diagnostics")
 WHEEL_UPDATES = {"fast": kw.UPDATE_FAST, "exact": kw.UPDATE_EXACT, "loads": kw.UPDATE_LOADS}
+# An interval's launches on the CPU (WheelRun ``launch``): "one" (kernels.wheel_interval's
+# kernel_wheel_interval), or "two", the tire's sub-steps and then the terrain with the row
+# (kernel_terrain_interval).  Same tasks in the same order, the same soil bit for bit.  Why
+# two: Taichi's compile time grows faster than linearly in a kernel's size, and most of all
+# without its control-flow optimisation, so "auto" takes one launch when that optimisation
+# is on (the default: the fastest steady step) and two under --quick-compile
+# (TI_CFG_OPTIMIZATION=0), where the fused kernel compiles 2-3x slower than the two
+# (docs/performance.md, Compile time).
+INTERVAL_LAUNCHES = ("auto", "one", "two")
+
+
+def interval_launch(launch: str, cfg_optimization: bool) -> str:
+    """"one" or "two" for a WheelRun's ``launch`` (INTERVAL_LAUNCHES) under the backend's
+    control-flow optimisation setting."""
+    if launch not in INTERVAL_LAUNCHES:
+        raise ValueError(f"launch must be one of {INTERVAL_LAUNCHES}, not {launch!r}")
+    if launch != "auto":
+        return launch
+    return "one" if cfg_optimization else "two"
 
 
 def soil_contact_ground(spec: TireSpec, sc: WheelScenario) -> GroundContact:
@@ -118,12 +137,14 @@ class WheelRun:
     """Tire + terrain + contact of a ``kind: wheel`` scenario, stepped phase by phase."""
 
     def __init__(self, sc: WheelScenario, source: str = "<scenario>", quiet: bool = True,
-                 step_kernel: str = "auto", time_stages: bool = False):
+                 step_kernel: str = "auto", time_stages: bool = False, launch: str = "auto"):
         """``time_stages``: launch the loads, stress and compaction separately and wait for
         each stage, so that ``stage_s`` splits the time (the profile of perf.bench_rolling);
-        otherwise an interval is one launch and nothing waits (kernels.wheel_interval; on a
-        GPU three, tire, terrain and row, which return before they finish)."""
+        otherwise an interval is one or two launches (``launch``, INTERVAL_LAUNCHES) and
+        nothing waits (kernels.wheel_interval; on a GPU three, tire, terrain and row, which
+        return before they finish)."""
         self.info = backend.ensure()
+        self.launch = interval_launch(launch, self.info.cfg_optimization)
         self.time_stages = bool(time_stages)
         self.sc = sc
         self.steps = tire_time_step(sc, source)
@@ -266,14 +287,19 @@ class WheelRun:
         return row, checks
 
     def _interval_launch(self, pass_index: int, drv, update: str, n_nodes: int, cap: bool) -> None:
-        """interval() in one launch (kernels.wheel_interval); ``update``: the terrain's part,
-        "fast", "exact" (Terrain.update_plan, already readied) or "loads"."""
+        """interval() in one or two launches (self.launch; kernels.wheel_interval); ``update``:
+        the terrain's part, "fast", "exact" (Terrain.update_plan, already readied) or "loads"."""
         st = self.steps
         self.t += st["terrain_dt"]
         row, checks = self._row_args(pass_index, drv)
+        terrain = (self.terrain, WHEEL_UPDATES[update], int(n_nodes), bool(cap), float(st["terrain_dt"]))
         t0 = time.perf_counter()
-        kw.kernel_wheel_interval(*self.tire.substep_args(st["n_sub"], st["dt"]), self.terrain, WHEEL_UPDATES[update],
-                                 int(n_nodes), bool(cap), float(st["terrain_dt"]), *row, *checks)
+        if self.launch == "one":
+            kw.kernel_wheel_interval(*self.tire.substep_args(st["n_sub"], st["dt"]), *terrain, *row, *checks)
+        else:
+            self.tire.step(st["n_sub"], st["dt"])
+            kw.kernel_terrain_interval(self.tire.rigid, self.contact.law, self.tire, self.contact, *terrain, *row,
+                                       *checks)
         self.stage_s["interval"] += time.perf_counter() - t0
         self.recorder.advance()
 

@@ -11,6 +11,11 @@ an interval had three.  Inlined, the three keep their own tasks in the same orde
 result is the same bit for bit (tests/test_fast_update.py).  engine.simulation.WheelRun
 launches it where it can (the CPU's serial tire step and a terrain with direct stress
 sums); the GPU's block-wide tire step and the FFT stress path keep their own launches.
+
+kernel_terrain_interval is the same interval in two launches, after the tire's own
+kernel_tire_substeps: what WheelRun launches under --quick-compile, because Taichi's
+compile time grows faster than linearly in a kernel's size (engine.simulation
+INTERVAL_LAUNCHES).
 """
 import taichi as ti
 
@@ -37,6 +42,30 @@ def kernel_wheel_interval(
     """One terrain interval of a wheel run (see the module docstring); ``t`` is the time at
     its end, which the row records."""
     kt.func_tire_substeps(n_sub, dt, rim_mass, rigid, ground, law, tire, soil)
+    if ti.static(update == UPDATE_FAST):
+        ku.func_terrain_update_fast(terrain, soil, n_nodes, cap, terrain_dt)
+    elif ti.static(update == UPDATE_EXACT):
+        ku.func_terrain_update(terrain, soil, n_nodes, cap, terrain_dt)
+    else:
+        ku.func_contact_loads(terrain, soil, n_nodes, cap)
+    kd.func_record_wheel(row, t, pass_index, r_e, rut_offset, half_width, heading_in, rigid, tire, soil, law, terrain,
+                         totals_in, grid_rut, grid_box, grid_bottom, buried_depth, surface_work_io, health_io,
+                         buffer_out)
+
+
+@ti.kernel
+def kernel_terrain_interval(
+    # The tire's blocks the terrain and the row read (the sub-steps ran in their own launch):
+    rigid: ti.template(), law: ti.template(), tire: ti.template(), soil: ti.template(),
+    # The terrain's part, as kernel_wheel_interval:
+    terrain: ti.template(), update: ti.template(), n_nodes: ti.i32, cap: ti.template(), terrain_dt: float,
+    # The row, as kernel_wheel_interval:
+    row: ti.i32, t: float, pass_index: ti.i32, r_e: float, rut_offset: float, half_width: float,
+    heading_in: ti.template(), totals_in: ti.template(), grid_rut: ti.template(), grid_box: ti.template(),
+    grid_bottom: float, buried_depth: float, surface_work_io: ti.template(), health_io: ti.template(),
+    buffer_out: ti.template(),
+):
+    """kernel_wheel_interval's terrain part and row, after kernels.tire_dynamics.kernel_tire_substeps."""
     if ti.static(update == UPDATE_FAST):
         ku.func_terrain_update_fast(terrain, soil, n_nodes, cap, terrain_dt)
     elif ti.static(update == UPDATE_EXACT):

@@ -20,10 +20,11 @@ The rolling phase is timed after a warm-up that compiles every kernel, so the nu
 the steady cost.  ``setup`` is the WheelRun's construction (fields, their set-up kernels),
 ``first`` the first interval of the run as users get it: both compile the kernels or load
 them from Taichi's offline cache (a fresh backend per row, so after the first row of a
-case they are cache loads when the cache is on).  ``wall/sim`` is the run as
-users get it (an interval in one launch, kernels.wheel_interval, nothing waited for); ``staged`` and the
-stage columns come from the same intervals run again with the loads, stress and
-compaction launched separately and each stage waited for (WheelRun time_stages).
+case they are cache loads when the cache is on).  ``wall/sim`` is the run as users get
+it (an interval in one launch, two under --quick-compile: kernels.wheel_interval; nothing
+waited for); ``staged`` and the stage columns come from the same intervals run again with
+the loads, stress and compaction launched separately and each stage waited for (WheelRun
+time_stages).
 
     python -m terratire.perf.bench_rolling [--threads 1 2] [--seconds 2.0] [--precision f32]
                                            [--cases reference exact fast scm] [--no-contract]

@@ -92,10 +92,11 @@ def _common_run_flags(p: argparse.ArgumentParser) -> None:
 
 def _quick_compile_flag(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quick-compile", action="store_true",
-                   help="compile the kernels about 2.4x faster (the main job's first interval about 65 s instead of "
-                        "160 s on one thread of the 2-core development VM) for a 25-60%% slower steady step: "
-                        "skips Taichi's control-flow optimisation (TI_CFG_OPTIMIZATION=0); for short runs of "
-                        "new scenarios (perf/bench_compile.py)")
+                   help="compile the kernels about 5x faster (the main job's first interval about 30 s instead of "
+                        "155 s on the 2-core development VM), for a steady step that is as fast on one thread and "
+                        "may be slower on more: skips Taichi's control-flow optimisation (TI_CFG_OPTIMIZATION=0) "
+                        "and launches a wheel run's interval as two smaller kernels; for short runs of new "
+                        "scenarios (perf/bench_compile.py)")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -23,9 +23,10 @@ os.environ["TI_OFFLINE_CACHE_MAX_SIZE_OF_FILES"] = str(512 * 1024 * 1024)
 os.environ["TI_SKIP_VERSION_CHECK"] = "ON"
 os.environ.pop("TERRATIRE_TI_CACHE_DIR", None)      # would override the path above
 # The suite compiles without Taichi's control-flow optimisation (as the CLI's --quick-compile):
-# about 2.4x less compile time for every kernel variant, which is most of the suite's time on
-# 2 cores; the results are the same to rounding and every comparison in the suite is between
-# runs of one configuration.  The shipped default (optimisation on) still runs in CI: the
+# a wheel run's interval then compiles as two smaller kernels, about 5x faster, and compiling
+# kernel variants is most of the suite's time on 2 cores; the results are the same to rounding
+# and every comparison in the suite is between runs of one configuration (the one-launch
+# interval is compared with the two-launch one in tests/test_fast_update.py).  The shipped default (optimisation on) still runs in CI: the
 # README's main job, and the wheel-install's main job.  TI_CFG_OPTIMIZATION=1 runs the suite
 # with it.
 os.environ.setdefault("TI_CFG_OPTIMIZATION", "0")

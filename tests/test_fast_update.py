@@ -85,9 +85,10 @@ def test_fused_columns_equal_the_bands_launched_apart(ti32):
     one parallel task over columns (kernels.terrain_update.func_fast_columns), inside one
     launch per interval with the tire and the row (kernels.wheel_interval); the staged
     profile launches the tire, the loads and the same per-column work band by band
-    apart, stress before compaction.  A column depends only on itself, so the two give
-    the same soil bit for bit (main job's grid and bands, shortened; one thread, so that
-    the running totals add up in one order)."""
+    apart, stress before compaction; the two-launch interval (--quick-compile's) launches
+    the tire apart from the terrain and the row.  A column depends only on itself, so all
+    three give the same soil bit for bit (main job's grid and bands, shortened; one thread,
+    so that the running totals add up in one order)."""
     from terratire.engine import backend
     from terratire.engine.config import load_scenario
     from terratire.engine.drivers import apply_drivers
@@ -97,8 +98,8 @@ def test_fused_columns_equal_the_bands_launched_apart(ti32):
     sc, _ = load_scenario("rolling_ltx", ["tire.masses_per_plane=24", "terrain.length_m=2.0",
                                           "phases.0.duration_s=0.05", "phases.1.duration_s=0.15"])
     out = []
-    for staged in (False, True):
-        run = WheelRun(sc, time_stages=staged)
+    for staged, launch in ((False, "one"), (True, "auto"), (False, "two")):
+        run = WheelRun(sc, time_stages=staged, launch=launch)
         assert len(run.terrain.bands) >= 4 and any(b.c > 1 for b in run.terrain.bands)
         run.place(sc.phases[0].drivers)
         for ph in sc.phases:
@@ -106,10 +107,11 @@ def test_fused_columns_equal_the_bands_launched_apart(ti32):
             for _ in range(int(round(ph.duration_s / run.steps["terrain_dt"]))):
                 run.interval(0, ph.drivers)
         out.append((run.terrain.fields(), run.terrain.totals_host()))
-    (fused, t_fused), (staged, t_staged) = out
+    (fused, t_fused), (staged, t_staged), (two, t_two) = out
     for key in ("density", "sigma_z_max", "energy", "energy_plastic", "power", "surface_height", "cell_depth",
                 "displaced", "berm", "displacement_work"):
         assert np.array_equal(fused[key], staged[key]), key
+        assert np.array_equal(fused[key], two[key]), key
     assert fused["displaced"].max() > 0.0
     assert np.abs(fused["density_change"]).max() > 0.0
-    assert t_fused["energy_j"] == t_staged["energy_j"]
+    assert t_fused["energy_j"] == t_staged["energy_j"] == t_two["energy_j"]

@@ -84,6 +84,20 @@ def test_quick_compile_flag_turns_off_taichis_control_flow_optimisation(monkeypa
     capsys.readouterr()
 
 
+def test_quick_compile_launches_an_interval_as_two_kernels():
+    """Without the control-flow optimisation the fused interval kernel compiles 2-3x slower
+    than the tire's and the terrain's apart, so --quick-compile's runs take two launches;
+    optimised runs keep one, and either can be asked for (tests/test_fast_update.py shows
+    all three give the same soil bit for bit)."""
+    from terratire.engine.simulation import interval_launch
+
+    assert interval_launch("auto", True) == "one"
+    assert interval_launch("auto", False) == "two"
+    assert interval_launch("one", False) == "one" and interval_launch("two", True) == "two"
+    with pytest.raises(ValueError, match="launch must be one of"):
+        interval_launch("three", True)
+
+
 def test_plate_physics(plate_run):
     s = json.loads((plate_run / "summary.json").read_text())
     ts = np.loadtxt(plate_run / "timeseries.csv", delimiter=",", skiprows=1)
