@@ -10,7 +10,7 @@ sides of that trade on the main job (configs/scenarios/rolling_ltx.yaml, f32), e
 setting in fresh processes, the two choices apart as well as together:
 
 * ``cold``: a process with an empty kernel cache: the WheelRun's set-up and its first
-  interval (the users' one-launch plan), which compile;
+  interval (in the setting's launches: one, or two as under --quick-compile), which compile;
 * ``cached``: a second process on the cache the first one filled: the same, loaded;
 * ``wall/sim``: each process then rolls ``--seconds`` after 0.15 s of warm-up; the table
   gives both processes' values (the VM is shared: compare rows of one run).
