@@ -88,7 +88,9 @@ def test_fused_columns_equal_the_bands_launched_apart(ti32):
     apart, stress before compaction; the two-launch interval (--quick-compile's) launches
     the tire apart from the terrain and the row.  A column depends only on itself, so all
     three give the same soil bit for bit (main job's grid and bands, shortened; one thread,
-    so that the running totals add up in one order)."""
+    so that the running totals add up in one order).  One WheelRun, rewound between the
+    plans (bit for bit a new run's start, tests/test_study.py), so that the kernels the
+    three plans share (set-up, tire, contact) compile once."""
     from terratire.engine import backend
     from terratire.engine.config import load_scenario
     from terratire.engine.drivers import apply_drivers
@@ -98,9 +100,11 @@ def test_fused_columns_equal_the_bands_launched_apart(ti32):
     sc, _ = load_scenario("rolling_ltx", ["tire.masses_per_plane=24", "terrain.length_m=2.0",
                                           "phases.0.duration_s=0.05", "phases.1.duration_s=0.15"])
     out = []
-    for staged, launch in ((False, "one"), (True, "auto"), (False, "two")):
-        run = WheelRun(sc, time_stages=staged, launch=launch)
-        assert len(run.terrain.bands) >= 4 and any(b.c > 1 for b in run.terrain.bands)
+    run = WheelRun(sc)
+    assert len(run.terrain.bands) >= 4 and any(b.c > 1 for b in run.terrain.bands)
+    for staged, launch in ((False, "one"), (True, "one"), (False, "two")):
+        run.rewind(sc)
+        run.time_stages, run.launch = staged, launch
         run.place(sc.phases[0].drivers)
         for ph in sc.phases:
             apply_drivers(run.tire, ph.drivers)
