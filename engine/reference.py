@@ -152,6 +152,28 @@ def displaced_depth(z_u, settlement, k, n, k0, a_u, plastic=False):
     return np.maximum(0.0, bekker_rut(z_u, k, n, k0, a_u, plastic) - _f(settlement))
 
 
+def displacement_work_history(z_u_steps, settlement_steps, k, n, k0, a_u, cell_area, plastic=False):
+    """One soil (kernels.soil_flow): the work of displacing a column's soil (J), after each
+    visit of a history of its largest sinkage z_u (m, never decreasing) and its plastic
+    settlement (m). At each visit d = displaced_depth(z_u, settlement); growth of d by delta
+    is pushed out at the contact's pressure on Bekker's virgin line, bekker_pressure(z_u)
+    delta cell_area; when d shrinks (the compaction catches up) the work shrinks in
+    proportion to d. Returns (d, work) per visit."""
+    d_old, work = 0.0, 0.0
+    ds, works = [], []
+    for z_u, s_c in zip(z_u_steps, settlement_steps):
+        d_new = float(displaced_depth(z_u, s_c, k, n, k0, a_u, plastic))
+        delta = d_new - d_old
+        if delta > 0.0:
+            work += float(bekker_pressure(z_u, k, n)) * delta * cell_area
+        elif delta < 0.0:
+            work *= d_new / d_old
+        d_old = d_new
+        ds.append(d_new)
+        works.append(work)
+    return np.array(ds), np.array(works)
+
+
 def grahn_modulus(k, rate, v_ref, a):
     """Grahn's rate-dependent modulus: k (dz/dt / v_ref)^a above the reference penetration
     speed v_ref (m/s), k below it (Bekker; MODEL section 3, ``grahn``)."""

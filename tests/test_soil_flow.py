@@ -126,6 +126,37 @@ def test_flow_is_reversible_when_the_compaction_catches_up(ti64):
     assert terrain.flow_host()["displaced_m3"] == pytest.approx(d1.sum() * DX * DX, rel=1e-12)
 
 
+def test_displacement_work_follows_the_numpy_rule_through_growth_and_catch_up(ti64):
+    """The work of the displaced soil (the balance's displacement part) on one history: the
+    rut deepens while the grid's compaction lags (d grows, pushed out at the pressure of the
+    moment), then the compaction catches up (d shrinks, its work in proportion) and the rut
+    deepens again; each visit against reference.displacement_work_history in float64.  The
+    rule is not the only possible one: the fast update, whose deep bands' settlement lags by
+    their period, gets about 8 % more of it than the exact one on the main job (the part
+    removed on catch-up is the mean of what was added, not the last of it; docs/model.md)."""
+    terrain, contact, law = make_grid()
+    yc = terrain.origin[1] + (np.arange(NY) + 0.5) * DX
+    track = np.abs(yc) < 0.06
+    rho0 = terrain.rho.to_numpy()
+    open_region(terrain)
+    z_hist = [0.02, 0.035, 0.05, 0.05, 0.05, 0.06, 0.07]
+    c_hist = [1.0, 1.0, 1.01, 1.05, 1.08, 1.08, 1.10]      # plastic density / initial, under the track
+    settle = []
+    work = []
+    for z_u, c in zip(z_hist, c_hist):
+        contact.lowest.from_numpy(rut_memory(np.where(track, z_u, 0.0)))
+        rho_p = rho0 * np.where(track[None, :, None], c, 1.0)
+        compact_to(terrain, rho_p)
+        ku.kernel_terrain_displace(terrain, contact)
+        settle.append(settlement(terrain, rho_p)[0, track][0])
+        work.append(terrain.displacement_work.to_numpy()[:, track])
+    d_ref, w_ref = ref.displacement_work_history(z_hist, settle, law["k"], law["n"], law["k0"], law["a_u"], DX * DX)
+    assert np.any(np.diff(d_ref) < 0.0) and np.any(np.diff(d_ref) > 0.0)   # the history does both
+    for w, want in zip(work, w_ref):
+        np.testing.assert_allclose(w, want, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(terrain.displaced.to_numpy()[:, track], d_ref[-1], rtol=1e-12)
+
+
 def test_soil_pushed_past_the_edge_of_the_grid_is_counted_not_lost(ti64):
     """A track along the grid's edge: the berm on the outer side has nowhere to go."""
     terrain, contact, _ = make_grid(berm_width=0.04)
