@@ -158,11 +158,12 @@ def displacement_work_history(z_u_steps, settlement_steps, k, n, k0, a_u, cell_a
     settlement (m). At each visit d = displaced_depth(z_u, settlement); growth of d by delta
     is pushed out at the contact's pressure on Bekker's virgin line, bekker_pressure(z_u)
     delta cell_area; when d shrinks (the compaction catches up) the work shrinks in
-    proportion to d. Returns (d, work) per visit."""
+    proportion to d. A visit at z_u <= 0 (a column the tread never pressed) keeps d and the
+    work, as the kernel passes such a column by. Returns (d, work) per visit."""
     d_old, work = 0.0, 0.0
     ds, works = [], []
     for z_u, s_c in zip(z_u_steps, settlement_steps):
-        d_new = float(displaced_depth(z_u, s_c, k, n, k0, a_u, plastic))
+        d_new = float(displaced_depth(z_u, s_c, k, n, k0, a_u, plastic)) if z_u > 0.0 else d_old
         delta = d_new - d_old
         if delta > 0.0:
             work += float(bekker_pressure(z_u, k, n)) * delta * cell_area

@@ -141,20 +141,27 @@ def test_displacement_work_follows_the_numpy_rule_through_growth_and_catch_up(ti
     open_region(terrain)
     z_hist = [0.02, 0.035, 0.05, 0.05, 0.05, 0.06, 0.07]
     c_hist = [1.0, 1.0, 1.01, 1.05, 1.08, 1.08, 1.10]      # plastic density / initial, under the track
-    settle = []
-    work = []
+    settle, depth, work = [], [], []
     for z_u, c in zip(z_hist, c_hist):
-        contact.lowest.from_numpy(rut_memory(np.where(track, z_u, 0.0)))
+        # the rut deepens under the track only: the columns beside it keep their memory,
+        # which rose with the berm they received (the first test)
+        lowest = contact.lowest.to_numpy()
+        lowest[:, track] = -z_u
+        contact.lowest.from_numpy(lowest)
         rho_p = rho0 * np.where(track[None, :, None], c, 1.0)
         compact_to(terrain, rho_p)
         ku.kernel_terrain_displace(terrain, contact)
         settle.append(settlement(terrain, rho_p)[0, track][0])
+        depth.append(terrain.displaced.to_numpy()[:, track])
         work.append(terrain.displacement_work.to_numpy()[:, track])
     d_ref, w_ref = ref.displacement_work_history(z_hist, settle, law["k"], law["n"], law["k0"], law["a_u"], DX * DX)
     assert np.any(np.diff(d_ref) < 0.0) and np.any(np.diff(d_ref) > 0.0)   # the history does both
-    for w, want in zip(work, w_ref):
-        np.testing.assert_allclose(w, want, rtol=1e-12, atol=1e-15)
-    np.testing.assert_allclose(terrain.displaced.to_numpy()[:, track], d_ref[-1], rtol=1e-12)
+    for d, w, d_want, w_want in zip(depth, work, d_ref, w_ref):
+        np.testing.assert_allclose(d, d_want, rtol=1e-12, atol=1e-15)
+        np.testing.assert_allclose(w, w_want, rtol=1e-12, atol=1e-15)
+    # beside the track nothing was displaced: those columns only received berm
+    assert np.all(terrain.displaced.to_numpy()[:, ~track] == 0.0)
+    np.testing.assert_allclose(contact.lowest.to_numpy()[:, ~track], terrain.berm.to_numpy()[:, ~track], atol=1e-15)
 
 
 def test_soil_pushed_past_the_edge_of_the_grid_is_counted_not_lost(ti64):
