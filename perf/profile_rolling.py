@@ -12,7 +12,10 @@ bands' loops in band order with a serial task between them.  The profiler times 
 task on the device, not the Python launch around it (about 0.1 ms per launch on the
 2-core VM), so the tasks add up to less than the staged wall time.
 
-    python -m terratire.perf.profile_rolling [--threads 1] [--intervals 250] [--set KEY=VALUE ...]
+    python -m terratire.perf.profile_rolling [--threads 1] [--intervals 250] [--set KEY=VALUE] ...
+
+(``--set`` repeats, as in ``terratire run``; the backend is the CPU in f32 on ``--threads``,
+so ``run.*`` keys are refused.)
 
 Prints a table and writes perf/results/bench_profile_rolling.json (or --out).
 """
@@ -26,7 +29,8 @@ from pathlib import Path
 from .common import print_table, write_results
 
 SCENARIO = "rolling_ltx"
-ROW = re.compile(r"\[\s*([\d.]+)%\s+([\d.]+) s\s+(\d+)x \|\s+([\d.]+)\s+([\d.]+)\s+([\d.]+) ms\] (\S+)")
+RUN_KEYS_REFUSED = "--set run.* is not taken: the profile's backend is the CPU, f32, on --threads"
+ROW = re.compile(r"\[\s*([\d.]+)%\s+([\d.]+) s\s+(\d+)x \|\s*([\d.]+)\s+([\d.]+)\s+([\d.]+) ms\] (\S+)")
 
 
 def profile(threads: int, intervals: int, warmup: int, overrides, scenario: str = SCENARIO):
@@ -37,6 +41,8 @@ def profile(threads: int, intervals: int, warmup: int, overrides, scenario: str 
     from ..engine.drivers import apply_drivers
     from ..engine.simulation import WheelRun
 
+    if any(o.split("=", 1)[0].startswith("run.") for o in overrides):
+        raise ValueError(RUN_KEYS_REFUSED)
     backend.init("cpu", threads, "f32", profile=True)
     sc, _ = load_scenario(scenario, ["run.precision=f32"] + list(overrides))
     run = WheelRun(sc, time_stages=True)
@@ -55,8 +61,10 @@ def profile(threads: int, intervals: int, warmup: int, overrides, scenario: str 
     text = io.StringIO()
     with contextlib.redirect_stdout(text):
         ti.profiler.print_kernel_profiler_info("count")
+    # per interval: a task's total over the intervals (a task need not run once per interval)
     tasks = [{"task": m[7], "share": float(m[1]) / 100.0, "count": int(m[3]), "min_ms": float(m[4]),
-              "mean_ms": float(m[5]), "max_ms": float(m[6])} for m in ROW.finditer(text.getvalue())]
+              "mean_ms": float(m[5]), "max_ms": float(m[6]), "ms_per_interval": float(m[2]) * 1e3 / intervals}
+             for m in ROW.finditer(text.getvalue())]
     bands = [{"cells": [b.k0, b.k1], "period": b.period, "coarse": b.c,
               "columns": [int(v) for v in b.region.to_numpy()[0]]} for b in run.terrain.bands]
     return {"scenario": scenario, "overrides": list(overrides), "threads": threads, "intervals": intervals,
@@ -70,8 +78,8 @@ def main(threads=1, intervals=250, warmup=100, overrides=(), out_dir=Path("perf/
     print(f"{rec['scenario']} {' '.join(rec['overrides'])}: {threads} thread(s), {intervals} intervals, "
           f"{rec['loads']} loads, staged wall/sim {rec['staged_wall_per_sim']:.2f}")
     print_table(f"{'task':58s} {'ms/interval':>11s} {'max ms':>7s} {'wall/sim':>8s}",
-                [f"{t['task'][:58]:58s} {t['mean_ms']:11.3f} {t['max_ms']:7.3f} {t['mean_ms'] / dt_ms:8.3f}"
-                 for t in rec["tasks"] if t["mean_ms"] >= 0.005])
+                [f"{t['task'][:58]:58s} {t['ms_per_interval']:11.3f} {t['max_ms']:7.3f} "
+                 f"{t['ms_per_interval'] / dt_ms:8.3f}" for t in rec["tasks"] if t["ms_per_interval"] >= 0.005])
     print_table(f"{'band cells':10s} {'period':>6s} {'coarse':>6s} {'columns (i0 i1 j0 j1)':>24s}",
                 [f"{b['cells'][0]:3d}-{b['cells'][1]:<6d} {b['period']:6d} {b['coarse']:6d} "
                  f"{str(b['columns']):>24s}" for b in rec["bands"]])
@@ -87,4 +95,6 @@ if __name__ == "__main__":
                     help="scenario override, as terratire run's --set")
     ap.add_argument("--out", type=Path, default=Path("perf/results"))
     a = ap.parse_args()
+    if any(o.split("=", 1)[0].startswith("run.") for o in a.overrides):
+        ap.error(RUN_KEYS_REFUSED)
     main(a.threads, a.intervals, a.warmup, a.overrides, a.out)

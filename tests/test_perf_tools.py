@@ -1,12 +1,18 @@
 """The benchmarks' own parsing (perf/), on text the tools really print."""
 from terratire.perf.profile_rolling import ROW
 
-# two lines of taichi 1.7.4's ti.profiler.print_kernel_profiler_info("count") on the CPU
+# taichi 1.7.4's ti.profiler.print_kernel_profiler_info("count") on the CPU
 PROFILER_LINES = """\
+=========================================================================
+Kernel Profiler(count, default) @ X64
+=========================================================================
+[      %     total   count |      min       avg       max   ] Kernel name
+-------------------------------------------------------------------------
 [ 28.55%   0.273 s    250x |    0.713     1.091     3.697 ms] kernel_fast_stress_c124_0_kernel_1_range_for
 [  0.02%   0.000 s    250x |    0.000     0.001     0.005 ms] kernel_fast_displace_c128_0_kernel_0_serial
 -------------------------------------------------------------------------
 [100.00%] Total execution time:   0.956 s   number of results: 31
+=========================================================================
 """
 
 
