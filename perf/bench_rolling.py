@@ -47,6 +47,8 @@ CASE_OVERRIDES = {"exact": ["stress.update=exact"]}
 CONTRACT = {"fx_n": 0.01, "my_nm": 0.01, "sinkage_m": 0.01, "rut_depth_m": 0.01, "energy_j": 0.02,
             "density_change": 0.02, "sigma_z_max": 0.02, "energy": 0.02}
 CONTRACT_CASE = ("rolling_ltx.yaml", 1.0, ["tire.masses_per_plane=48"])
+# measured and printed with the contract, no limit: the one-soil displacement work's total
+OUTSIDE_CONTRACT = ("displacement_work_j",)
 
 
 def run_shortened(scenario, roll_s, overrides, update):
@@ -89,6 +91,11 @@ def contract_errors(exact, fast):
         a, b = exact[2][key], fast[2][key]
         out[key] = float(np.abs(b - a).max() / max(np.abs(a).max(), 1e-30))
     out["mass_per_area"] = float(np.abs(fast[2]["mass_per_area"] - exact[2]["mass_per_area"]).max())
+    # reported beside the contract, not part of it (OUTSIDE_CONTRACT): the one-soil
+    # displacement work depends on when the bands' settlement catches up (docs/model.md)
+    if "displacement_work" in exact[2]:
+        a, b = (float(np.sum(x[2]["displacement_work"], dtype=np.float64)) for x in (exact, fast))
+        out["displacement_work_j"] = abs(b - a) / max(abs(a), 1e-30)
     return out
 
 
@@ -180,7 +187,9 @@ def main(threads=(1, 2), precisions=("f32",), arch="cpu", seconds=2.0, out_dir=P
         print(f"\nfast against exact, {row['scenario']} {' '.join(row['overrides'])}, {row['roll_s']} s rolling "
               f"({'holds' if row['holds'] else 'FAILS'}):")
         print_table(f"{'measure':16s} {'error':>9s} {'limit':>7s}",
-                    [f"{k:16s} {row['errors'][k]:9.2e} {v:7.2f}" for k, v in CONTRACT.items()])
+                    [f"{k:16s} {row['errors'][k]:9.2e} {v:7.2f}" for k, v in CONTRACT.items()]
+                    + [f"{k:16s} {row['errors'][k]:9.2e} {'(none)':>7s}" for k in OUTSIDE_CONTRACT
+                       if k in row["errors"]])
     return write_results(out_dir, "rolling", rows, meta)
 
 

@@ -1,4 +1,9 @@
-"""The benchmarks' own parsing (perf/), on text the tools really print."""
+"""The benchmarks' own arithmetic and parsing (perf/): on text the tools really print, and
+on made-up runs whose errors are known."""
+import numpy as np
+import pytest
+
+from terratire.perf.bench_rolling import CONTRACT, OUTSIDE_CONTRACT, contract_errors
 from terratire.perf.profile_rolling import ROW
 
 # taichi 1.7.4's ti.profiler.print_kernel_profiler_info("count") on the CPU
@@ -23,3 +28,28 @@ def test_profile_reads_every_task_row_of_taichis_table_and_nothing_else():
     share, total, count, lo, mean, hi, _ = rows[0]
     assert (float(share), float(total), int(count)) == (28.55, 0.273, 250)
     assert (float(lo), float(mean), float(hi)) == (0.713, 1.091, 3.697)
+
+
+def test_contract_errors_are_relative_to_the_exact_run_and_report_the_displacement_work_apart():
+    """bench rolling's errors of a fast run against an exact one: the means and the total
+    energy relative to the exact value, the fields relative to the exact field's largest
+    value, and the one-soil displacement work's total beside the contract (no limit)."""
+    rng = np.random.default_rng(3)
+    fields = {k: rng.uniform(0.5, 1.0, (4, 3, 2)) for k in ("density_change", "sigma_z_max", "energy")}
+    fields["mass_per_area"] = np.full((4, 3), 80.0)
+    fields["displacement_work"] = np.full((4, 3), 2.0)
+    means = {"fx_n": 200.0, "my_nm": 300.0, "sinkage_m": 0.05, "rut_depth_m": 0.04}
+    exact = (means, 1000.0, fields, 1.0)
+    fast_fields = {k: v.copy() for k, v in fields.items()}
+    fast_fields["sigma_z_max"][1, 2, 0] += 0.01 * fields["sigma_z_max"].max()
+    fast_fields["displacement_work"] *= 1.08
+    fast = (means | {"fx_n": 202.0}, 1010.0, fast_fields, 1.0)
+    err = contract_errors(exact, fast)
+    assert set(CONTRACT) <= set(err) and set(OUTSIDE_CONTRACT) <= set(err)
+    assert not set(OUTSIDE_CONTRACT) & set(CONTRACT)
+    assert err["fx_n"] == pytest.approx(0.01)
+    assert err["energy_j"] == pytest.approx(0.01)
+    assert err["sigma_z_max"] == pytest.approx(0.01)
+    assert err["density_change"] == err["energy"] == err["my_nm"] == 0.0
+    assert err["displacement_work_j"] == pytest.approx(0.08)
+    assert err["mass_per_area"] == 0.0
