@@ -30,6 +30,13 @@ from .common import print_table, write_results
 
 SCENARIO = "rolling_ltx"
 RUN_KEYS_REFUSED = "--set run.* is not taken: the profile's backend is the CPU, f32, on --threads"
+
+
+def refuses(overrides) -> bool:
+    """Whether ``overrides`` set a ``run.*`` key, which the profile's fixed backend does not take."""
+    return any(o.split("=", 1)[0].startswith("run.") for o in overrides)
+
+
 ROW = re.compile(r"\[\s*([\d.]+)%\s+([\d.]+) s\s+(\d+)x \|\s*([\d.]+)\s+([\d.]+)\s+([\d.]+) ms\] (\S+)")
 
 
@@ -41,7 +48,7 @@ def profile(threads: int, intervals: int, warmup: int, overrides, scenario: str 
     from ..engine.drivers import apply_drivers
     from ..engine.simulation import WheelRun
 
-    if any(o.split("=", 1)[0].startswith("run.") for o in overrides):
+    if refuses(overrides):
         raise ValueError(RUN_KEYS_REFUSED)
     backend.init("cpu", threads, "f32", profile=True)
     sc, _ = load_scenario(scenario, ["run.precision=f32"] + list(overrides))
@@ -95,6 +102,6 @@ if __name__ == "__main__":
                     help="scenario override, as terratire run's --set")
     ap.add_argument("--out", type=Path, default=Path("perf/results"))
     a = ap.parse_args()
-    if any(o.split("=", 1)[0].startswith("run.") for o in a.overrides):
+    if refuses(a.overrides):
         ap.error(RUN_KEYS_REFUSED)
     main(a.threads, a.intervals, a.warmup, a.overrides, a.out)
