@@ -549,13 +549,9 @@ class WheelRun:
             raise ValueError("rewind: the scenario's tire sub-step differs from this run's; build a new WheelRun")
         self.sc, self.steps = sc, steps
         tire, contact = self.tire, self.contact
-        # the tire as Tire.__init__ leaves it: node state and work arrays zero, default
-        # parameters, placed undeformed 10 mm above z = R_u
-        for f in (tire.pos, tire.vel, tire.d, tire.dd, tire.f_elem, tire.f_contact, tire.axis_c, tire.axis_r,
-                  tire.contact_total, tire.energy_out):
-            f.fill(0.0)
-        tire.set_params()
-        tire.place(height=sc.tire.unloaded_radius_m + 0.01)
+        # the tire as a new Tire of its spec (Tire.renew), with this run's soil attached again
+        tire.renew()
+        tire.attach_soil(contact)
         # the contact: node state, and the Bekker memory and surface of an untouched grid
         contact.reset_nodes()
         contact.normal_work_total.fill(0.0)

@@ -215,7 +215,7 @@ class Tire(backend.StateBlock):
     def renew(self, global_damping: float = 0.0) -> None:
         """The state of a new Tire of this spec, field for field: a reused Tire
         (engine.backend.taken_or_new; tests/test_tire.py compares every field with a new
-        Tire's).  WheelRun.rewind keeps its soil attached and resets the tire itself."""
+        Tire's).  The soil is detached: WheelRun.rewind attaches its own again."""
         for f in (self.pos, self.vel, self.d, self.dd, self.f_elem, self.f_contact, self.axis_c, self.axis_r,
                   self.ring_dv, self.ring_work, self.contact_total, self.energy_out):
             f.fill(0.0)
