@@ -53,3 +53,21 @@ def test_contract_errors_are_relative_to_the_exact_run_and_report_the_displaceme
     assert err["density_change"] == err["energy"] == err["my_nm"] == 0.0
     assert err["displacement_work_j"] == pytest.approx(0.08)
     assert err["mass_per_area"] == 0.0
+
+
+def test_ab_rolling_ratios_are_of_medians_to_the_first_variant_and_variants_parse():
+    """perf/ab_rolling: the median of an even count is the mean of the middle two, the
+    fastest block is the least, the ratio is each median over the first variant's; a
+    variant is a name and KEY=VALUE overrides, and anything else is refused."""
+    from terratire.perf.ab_rolling import DEFAULT_VARIANTS, parse_variants, summarise
+
+    rows = summarise([{"variant": "a", "overrides": [], "wall_per_sim": [0.5, 0.3, 0.9, 0.4]},
+                      {"variant": "b", "overrides": ["x=1"], "wall_per_sim": [0.2, 1.0, 0.1]}])
+    assert rows[0]["median"] == pytest.approx(0.45) and rows[0]["fastest"] == 0.3
+    assert rows[1]["median"] == 0.2 and rows[1]["ratio_to_first"] == pytest.approx(0.2 / 0.45)
+    assert rows[0]["ratio_to_first"] == 1.0
+    assert parse_variants(None) == DEFAULT_VARIANTS
+    assert parse_variants([["exact", "stress.update=exact", "run.threads=2"]]) == \
+        (("exact", ("stress.update=exact", "run.threads=2")),)
+    with pytest.raises(SystemExit, match="'oops' is not KEY=VALUE"):
+        parse_variants([["bad", "oops"]])
