@@ -28,6 +28,12 @@ time_stages).
 
     python -m terratire.perf.bench_rolling [--threads 1 2] [--seconds 2.0] [--precision f32]
                                            [--cases reference exact fast scm] [--no-contract]
+                                           [--repeats 1]
+
+``--repeats R`` measures every row R times, round after round, and reports each row's
+median: the development VM drifts by up to 2x within minutes, so a thread ratio from
+single rows minutes apart can read the drift (perf/ab_rolling times variants of one
+thread count in alternating blocks).
 """
 from __future__ import annotations
 
@@ -164,9 +170,27 @@ def time_rolling(threads, precision, arch, seconds, overrides=(), case="referenc
             "stage_wall_per_sim": {k: (run.stage_s[k] - stages0[k]) / sim for k in stages}}
 
 
+def median_rows(samples):
+    """One row per (case, precision, threads): the sample of median wall/sim (the upper
+    middle one of an even count), with every sample's wall/sim beside it."""
+    groups = {}
+    for r in samples:
+        groups.setdefault((r["case"], r["precision"], r["threads"]), []).append(r)
+    rows = []
+    for group in groups.values():
+        ordered = sorted(group, key=lambda r: r["wall_per_sim"])
+        rows.append(ordered[len(ordered) // 2] | {"wall_per_sim_samples": [r["wall_per_sim"] for r in group]})
+    return rows
+
+
 def main(threads=(1, 2), precisions=("f32",), arch="cpu", seconds=2.0, out_dir=Path("perf/results"),
-         cases=("reference", "exact", "fast", "scm"), with_contract=True):
-    rows = [time_rolling(th, p, arch, seconds, case=c) for c in cases for p in precisions for th in threads]
+         cases=("reference", "exact", "fast", "scm"), with_contract=True, repeats=1):
+    # repeats: the rows round after round (every case and thread count once a round), each
+    # row's median kept: the VM drifts by up to 2x within minutes, and a ratio of two rows
+    # measured once each, minutes apart, reads the drift (perf/ab_rolling)
+    samples = [time_rolling(th, p, arch, seconds, case=c) | {"round": k} for k in range(repeats)
+               for c in cases for p in precisions for th in threads]
+    rows = median_rows(samples)
     stages = list(rows[0]["stage_wall_per_sim"])
     header = f"{'case':9s} {'update':6s} {'prec':4s} {'thr':>3s} {'setup s':>7s} {'first s':>7s} {'wall/sim':>8s} " \
         f"{'staged':>8s} " + " ".join(f"{s[:12]:>12s}" for s in stages)
@@ -180,7 +204,9 @@ def main(threads=(1, 2), precisions=("f32",), arch="cpu", seconds=2.0, out_dir=P
         if 1 in by and len(by) > 1:
             speedups[c] = {th: by[1] / w for th, w in by.items() if th != 1}
             print(f"{c}: " + ", ".join(f"{th} threads {s:.2f}x one" for th, s in speedups[c].items()))
-    meta = {"scenarios": {c: CASES[c].name for c in cases}, "speedup_over_one_thread": speedups}
+    if repeats > 1:
+        print(f"(each row the median of {repeats} rounds; wall/sim of every round in the JSON)")
+    meta = {"scenarios": {c: CASES[c].name for c in cases}, "speedup_over_one_thread": speedups, "repeats": repeats}
     if with_contract:
         row = contract(max(threads), precisions[0], arch)
         meta["contract"] = row
@@ -202,5 +228,7 @@ if __name__ == "__main__":
     ap.add_argument("--out", type=Path, default=Path("perf/results"))
     ap.add_argument("--cases", nargs="+", choices=list(CASES), default=list(CASES))
     ap.add_argument("--no-contract", action="store_true", help="leave out the fast-against-exact comparison")
+    ap.add_argument("--repeats", type=int, default=1,
+                    help="rounds of every row, alternating; each row reports its median round")
     a = ap.parse_args()
-    main(a.threads, a.precision, a.arch, a.seconds, a.out, a.cases, not a.no_contract)
+    main(a.threads, a.precision, a.arch, a.seconds, a.out, a.cases, not a.no_contract, max(1, a.repeats))

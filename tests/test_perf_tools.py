@@ -71,3 +71,14 @@ def test_ab_rolling_ratios_are_of_medians_to_the_first_variant_and_variants_pars
         (("exact", ("stress.update=exact", "run.threads=2")),)
     with pytest.raises(SystemExit, match="'oops' is not KEY=VALUE"):
         parse_variants([["bad", "oops"]])
+
+
+def test_bench_rolling_keeps_each_rows_median_round_and_every_sample():
+    from terratire.perf.bench_rolling import median_rows
+
+    samples = [{"case": "reference", "precision": "f32", "threads": th, "wall_per_sim": w, "round": k}
+               for k, (w1, w2) in enumerate([(1.0, 0.6), (0.7, 0.5), (1.3, 0.4)]) for th, w in ((1, w1), (2, w2))]
+    rows = {r["threads"]: r for r in median_rows(samples)}
+    assert rows[1]["wall_per_sim"] == 1.0 and rows[1]["round"] == 0
+    assert rows[2]["wall_per_sim"] == 0.5 and rows[2]["round"] == 1
+    assert rows[1]["wall_per_sim_samples"] == [1.0, 0.7, 1.3]
