@@ -8,7 +8,7 @@ Why one launch: every launch costs Python time before any work starts (taichi 1.
 each template argument to its compiled kernel: on the development VM about 100 us for the
 tire's launch and 60-160 us for the row's, against 10 us of work in the row's kernel), and
 an interval had three.  Inlined, the three keep their own tasks in the same order; the
-result is the same bit for bit (tests/test_fast_update.py).  engine.simulation.WheelRun
+result is the same bit for bit (tests/test_fast_update_plans.py).  engine.simulation.WheelRun
 launches it where it can (the CPU's serial tire step and a terrain with direct stress
 sums); the GPU's block-wide tire step and the FFT stress path keep their own launches.
 

@@ -27,7 +27,7 @@ os.environ.pop("TERRATIRE_TI_CACHE_DIR", None)      # would override the path ab
 # a wheel run's interval then compiles as two smaller kernels, about 5x faster, and compiling
 # kernel variants is most of the suite's time on 2 cores; the results are the same to rounding
 # and every comparison in the suite is between runs of one configuration (the one-launch
-# interval is compared with the two-launch one in tests/test_fast_update.py).  The shipped
+# interval is compared with the two-launch one in tests/test_fast_update_plans.py).  The shipped
 # default (optimisation on) still runs in CI: the README's main job, and the wheel-install's
 # main job.  TI_CFG_OPTIMIZATION=1 runs the suite with it.
 os.environ.setdefault("TI_CFG_OPTIMIZATION", "0")
