@@ -4,29 +4,35 @@ Why: the development VM's speed drifts by up to 2x within minutes (2026-12-23: t
 build of the main job read 0.66 and 1.3 wall/sim on one thread a quarter of an hour apart,
 and two threads ran now 3x, now 1.0x faster than one), so two benchmark runs made one
 after the other compare the VM's moods, not the variants.  Here every variant is built
-once (one WheelRun each, side by side), warmed up, and then timed in short blocks, one
-variant after the other, round after round: a drift lands on all of them alike, and the
-ratio of medians holds where the absolute numbers do not.  A 10 % change of the users'
+once (one WheelRun each, side by side), warmed up (100 intervals: compiles its kernels,
+and the rolling settles), and then timed in short blocks, one variant after the other,
+round after round, the order rotated each round: a drift lands on all of them alike, and
+the ratio of medians holds where the absolute numbers do not.  A 10 % change of the users'
 launch was visible this way and invisible in ``bench rolling``.
 
-A variant is a name and ``--set`` overrides of the scenario (the main job by default).
+A variant is a name and ``--set`` overrides of the scenario (the main job by default);
+``run.*`` keys are refused, because every variant shares the one backend (CPU, f32,
+``--threads``).
 Without ``--variant``: ``fast`` (the scenario as shipped), ``exact`` (``stress.update:
 exact``) and ``no-soil`` (``coupling.terrain: false``: the tire, its contact and the row,
 no terrain update: the part of an interval the soil does not cost).
 
-    python -m terratire.perf.ab_rolling [--threads 2] [--rounds 12] [--block 40]
+    python -m terratire.perf.ab_rolling [--threads 2] [--rounds 12] [--block 48]
         [--variant NAME KEY=VALUE ...] ...
 
-Each block runs ``--block`` intervals of the last phase's drivers.  Prints, per variant,
-the fastest block and the median (wall/sim) and the median's ratio to the first
-variant's; writes perf/results/bench_ab_rolling.json (or --out).
+Each block runs ``--block`` intervals of the last phase's drivers (48 by default: a
+multiple of the main job's longest band period, 16 intervals, so that every block holds
+as many deep-band updates).  Prints, per variant, the fastest block and the median block
+(wall/sim; the upper middle one of an even count, a block that was measured) and the
+median's ratio to the first variant's; writes perf/results/bench_ab_rolling.json (or
+--out).  The runs' health word is not checked: time scenarios that run.
 """
 import argparse
 import time
 from pathlib import Path
 from typing import Dict, List, Sequence, Tuple
 
-from .common import print_table, write_results
+from .common import positive_int, print_table, write_results
 
 SCENARIO = "rolling_ltx"
 DEFAULT_VARIANTS: Tuple[Tuple[str, Tuple[str, ...]], ...] = (
@@ -36,8 +42,11 @@ DEFAULT_VARIANTS: Tuple[Tuple[str, Tuple[str, ...]], ...] = (
 )
 
 
+WARMUP = 100
+
+
 def measure(threads: int, variants: Sequence[Tuple[str, Sequence[str]]], rounds: int, block: int,
-            warmup: int = 100, scenario: str = SCENARIO) -> List[Dict]:
+            warmup: int = WARMUP, scenario: str = SCENARIO) -> List[Dict]:
     """Per variant: its overrides and the wall/sim of each of its ``rounds`` blocks."""
     from ..engine import backend
     from ..engine.config import load_scenario
@@ -56,8 +65,8 @@ def measure(threads: int, variants: Sequence[Tuple[str, Sequence[str]]], rounds:
             run.interval(0, drivers)
         built.append((name, list(overrides), run, drivers, []))
     backend.sync()
-    for _ in range(rounds):
-        for _, _, run, drivers, blocks in built:
+    for k in range(rounds):
+        for _, _, run, drivers, blocks in built[k % len(built):] + built[:k % len(built)]:
             t0 = time.perf_counter()
             for _ in range(block):
                 run.interval(0, drivers)
@@ -68,24 +77,25 @@ def measure(threads: int, variants: Sequence[Tuple[str, Sequence[str]]], rounds:
 
 
 def summarise(rows: List[Dict]) -> List[Dict]:
-    """Each row's fastest and median block, and its median's ratio to the first row's."""
+    """Each row's fastest and median block (the upper middle one of an even count, as
+    bench_rolling.median_rows takes its median round), and its median's ratio to the
+    first row's."""
     def median(v):
-        s = sorted(v)
-        n = len(s)
-        return s[n // 2] if n % 2 else 0.5 * (s[n // 2 - 1] + s[n // 2])
+        return sorted(v)[len(v) // 2]
 
     base = median(rows[0]["wall_per_sim"])
     return [{**r, "fastest": min(r["wall_per_sim"]), "median": median(r["wall_per_sim"]),
              "ratio_to_first": median(r["wall_per_sim"]) / base} for r in rows]
 
 
-def main(threads=2, rounds=12, block=40, variants=DEFAULT_VARIANTS, out_dir=Path("perf/results")):
+def main(threads=2, rounds=12, block=48, variants=DEFAULT_VARIANTS, out_dir=Path("perf/results")):
     rows = summarise(measure(threads, variants, rounds, block))
     print(f"{SCENARIO}: {threads} thread(s), {rounds} rounds of {block} intervals per variant, alternating")
     print_table(f"{'variant':12s} {'fastest':>8s} {'median':>8s} {'/ first':>8s}  overrides",
                 [f"{r['variant']:12s} {r['fastest']:8.3f} {r['median']:8.3f} {r['ratio_to_first']:8.2f}  "
                  f"{' '.join(r['overrides'])}" for r in rows])
-    return write_results(out_dir, "ab_rolling", rows, {"threads": threads, "rounds": rounds, "block": block})
+    return write_results(out_dir, "ab_rolling", rows, {"scenario": SCENARIO, "precision": "f32", "threads": threads,
+                                                      "rounds": rounds, "block": block, "warmup": WARMUP})
 
 
 def parse_variants(specs) -> Tuple[Tuple[str, Tuple[str, ...]], ...]:
@@ -95,9 +105,15 @@ def parse_variants(specs) -> Tuple[Tuple[str, Tuple[str, ...]], ...]:
     out = []
     for spec in specs:
         name, *overrides = spec
+        if "=" in name:
+            raise SystemExit(f"ab_rolling: --variant {name!r}: the first word is the variant's name, then KEY=VALUE")
         bad = [o for o in overrides if "=" not in o]
         if bad:
             raise SystemExit(f"ab_rolling: --variant {name}: {bad[0]!r} is not KEY=VALUE")
+        run_keys = [o for o in overrides if o.split("=", 1)[0].strip().startswith("run.")]
+        if run_keys:
+            raise SystemExit(f"ab_rolling: --variant {name}: {run_keys[0]!r}: run.* keys are not taken "
+                             "(every variant shares the one backend: CPU, f32, --threads)")
         out.append((name, tuple(overrides)))
     return tuple(out)
 
@@ -105,8 +121,8 @@ def parse_variants(specs) -> Tuple[Tuple[str, Tuple[str, ...]], ...]:
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--rounds", type=int, default=12)
-    ap.add_argument("--block", type=int, default=40, help="intervals per timed block")
+    ap.add_argument("--rounds", type=positive_int, default=12)
+    ap.add_argument("--block", type=positive_int, default=48, help="intervals per timed block")
     ap.add_argument("--variant", nargs="+", action="append", metavar="NAME KEY=VALUE",
                     help="a variant: its name, then its --set overrides (repeat the flag for more)")
     ap.add_argument("--out", type=Path, default=Path("perf/results"))

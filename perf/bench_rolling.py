@@ -31,7 +31,7 @@ time_stages).
                                            [--repeats 1]
 
 ``--repeats R`` measures every row R times, round after round, and reports each row's
-median: the development VM drifts by up to 2x within minutes, so a thread ratio from
+median round (median_rows): the development VM drifts by up to 2x within minutes, so a thread ratio from
 single rows minutes apart can read the drift (perf/ab_rolling times variants of one
 thread count in alternating blocks).
 """
@@ -41,7 +41,7 @@ import argparse
 import time
 from pathlib import Path
 
-from .common import print_table, write_results
+from .common import positive_int, print_table, write_results
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "configs" / "scenarios"
 CASES = {"reference": SCENARIOS / "rolling_ltx.yaml", "exact": SCENARIOS / "rolling_ltx.yaml",
@@ -171,8 +171,11 @@ def time_rolling(threads, precision, arch, seconds, overrides=(), case="referenc
 
 
 def median_rows(samples):
-    """One row per (case, precision, threads): the sample of median wall/sim (the upper
-    middle one of an even count), with every sample's wall/sim beside it."""
+    """One row per (case, precision, threads): its median round by wall/sim (the upper
+    middle one of an even count: a round that was measured, so that the row's staged,
+    stage, setup and first-interval columns all come from one round), with every round's
+    wall/sim beside it.  With more than one round the median round's setup and first
+    interval are usually loads from Taichi's offline cache, not the first round's compile."""
     groups = {}
     for r in samples:
         groups.setdefault((r["case"], r["precision"], r["threads"]), []).append(r)
@@ -205,7 +208,7 @@ def main(threads=(1, 2), precisions=("f32",), arch="cpu", seconds=2.0, out_dir=P
             speedups[c] = {th: by[1] / w for th, w in by.items() if th != 1}
             print(f"{c}: " + ", ".join(f"{th} threads {s:.2f}x one" for th, s in speedups[c].items()))
     if repeats > 1:
-        print(f"(each row the median of {repeats} rounds; wall/sim of every round in the JSON)")
+        print(f"(each row its median round of {repeats}; wall/sim of every round in the JSON)")
     meta = {"scenarios": {c: CASES[c].name for c in cases}, "speedup_over_one_thread": speedups, "repeats": repeats}
     if with_contract:
         row = contract(max(threads), precisions[0], arch)
@@ -228,7 +231,7 @@ if __name__ == "__main__":
     ap.add_argument("--out", type=Path, default=Path("perf/results"))
     ap.add_argument("--cases", nargs="+", choices=list(CASES), default=list(CASES))
     ap.add_argument("--no-contract", action="store_true", help="leave out the fast-against-exact comparison")
-    ap.add_argument("--repeats", type=int, default=1,
+    ap.add_argument("--repeats", type=positive_int, default=1,
                     help="rounds of every row, alternating; each row reports its median round")
     a = ap.parse_args()
-    main(a.threads, a.precision, a.arch, a.seconds, a.out, a.cases, not a.no_contract, max(1, a.repeats))
+    main(a.threads, a.precision, a.arch, a.seconds, a.out, a.cases, not a.no_contract, a.repeats)

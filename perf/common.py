@@ -40,6 +40,19 @@ def best_time(fn, repeats: int = 3) -> float:
     return best
 
 
+def positive_int(text: str) -> int:
+    """argparse type of a count of rounds or intervals: a whole number >= 1."""
+    import argparse
+
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
+    return value
+
+
 def print_table(header: str, lines: List[str]) -> None:
     print(header)
     print("-" * len(header))

@@ -37,6 +37,7 @@ EXAMPLES = {
   terratire bench tire --nm 72 100 200 --precision f32 f64
   terratire bench compaction --threads 1 2
   terratire bench rolling --threads 1 2 --seconds 2
+  terratire bench rolling --threads 1 2 --repeats 5   # each row the median of 5 alternating rounds
   terratire bench all --quick              # every case, then perf/results/scaling.png""",
     "sweep": """examples:
   terratire sweep thesis_slip                  # a shipped study; runs/study_thesis_slip, rerun to resume
@@ -107,6 +108,8 @@ def _quick_compile_flag(p: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from .perf.common import positive_int
+
     parser = Parser(
         prog="terratire",
         description="Taichi-accelerated terrain-and-tire engine for off-road vehicles on soft soil.",
@@ -166,6 +169,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--precision", nargs="+", choices=["f32", "f64"], default=["f32", "f64"])
     p.add_argument("--arch", choices=["cpu", "cuda"], default="cpu")
     p.add_argument("--quick", action="store_true", help="smaller problems and fewer repeats")
+    p.add_argument("--repeats", type=positive_int, default=1,
+                   help="rolling: rounds of every row, alternating; each row reports its median round")
     p.add_argument("--out", type=Path, default=Path("perf/results"))
 
     p = sub.add_parser("sweep", help="run a study file, or a scenario over --vary lists, on Dask",
@@ -477,7 +482,7 @@ def cmd_bench(args) -> int:
                             out_dir=args.out, arch=args.arch)
         else:
             bench_rolling.main(threads=args.threads, precisions=f32_cases, arch=args.arch,
-                               seconds=0.5 if args.quick else args.seconds, out_dir=args.out)
+                               seconds=0.5 if args.quick else args.seconds, out_dir=args.out, repeats=args.repeats)
     if len(args.threads) > 1:
         scaling_plot.main(args.out)
     return 0

@@ -55,25 +55,32 @@ def test_contract_errors_are_relative_to_the_exact_run_and_report_the_displaceme
     assert err["mass_per_area"] == 0.0
 
 
-def test_ab_rolling_ratios_are_of_medians_to_the_first_variant_and_variants_parse():
-    """perf/ab_rolling: the median of an even count is the mean of the middle two, the
-    fastest block is the least, the ratio is each median over the first variant's; a
-    variant is a name and KEY=VALUE overrides, and anything else is refused."""
+def test_ab_rolling_ratios_are_of_median_blocks_to_the_first_variant_and_variants_parse():
+    """perf/ab_rolling: the median of an even count is the upper middle block (one that was
+    measured), the fastest block is the least, the ratio is each median over the first
+    variant's; a variant is a name and KEY=VALUE overrides, and a bare KEY=VALUE as a name,
+    a word without "=" or a run.* key (all variants share one backend) is refused."""
     from terratire.perf.ab_rolling import DEFAULT_VARIANTS, parse_variants, summarise
 
     rows = summarise([{"variant": "a", "overrides": [], "wall_per_sim": [0.5, 0.3, 0.9, 0.4]},
                       {"variant": "b", "overrides": ["x=1"], "wall_per_sim": [0.2, 1.0, 0.1]}])
-    assert rows[0]["median"] == pytest.approx(0.45) and rows[0]["fastest"] == 0.3
-    assert rows[1]["median"] == 0.2 and rows[1]["ratio_to_first"] == pytest.approx(0.2 / 0.45)
+    assert rows[0]["median"] == 0.5 and rows[0]["fastest"] == 0.3
+    assert rows[1]["median"] == 0.2 and rows[1]["ratio_to_first"] == pytest.approx(0.2 / 0.5)
     assert rows[0]["ratio_to_first"] == 1.0
     assert parse_variants(None) == DEFAULT_VARIANTS
-    assert parse_variants([["exact", "stress.update=exact", "run.threads=2"]]) == \
-        (("exact", ("stress.update=exact", "run.threads=2")),)
+    assert parse_variants([["exact", "stress.update=exact", "stress.cutoff=1e-2"]]) == \
+        (("exact", ("stress.update=exact", "stress.cutoff=1e-2")),)
     with pytest.raises(SystemExit, match="'oops' is not KEY=VALUE"):
         parse_variants([["bad", "oops"]])
+    with pytest.raises(SystemExit, match="the first word is the variant's name"):
+        parse_variants([["stress.update=exact"]])
+    with pytest.raises(SystemExit, match="run.\\* keys are not taken"):
+        parse_variants([["f64", "run.precision=f64"]])
 
 
 def test_bench_rolling_keeps_each_rows_median_round_and_every_sample():
+    """bench_rolling.median_rows: per row its median round (of an even count the upper
+    middle one), with every round's wall/sim in round order."""
     from terratire.perf.bench_rolling import median_rows
 
     samples = [{"case": "reference", "precision": "f32", "threads": th, "wall_per_sim": w, "round": k}
@@ -82,3 +89,16 @@ def test_bench_rolling_keeps_each_rows_median_round_and_every_sample():
     assert rows[1]["wall_per_sim"] == 1.0 and rows[1]["round"] == 0
     assert rows[2]["wall_per_sim"] == 0.5 and rows[2]["round"] == 1
     assert rows[1]["wall_per_sim_samples"] == [1.0, 0.7, 1.3]
+    even = {r["threads"]: r for r in median_rows([r for r in samples if r["round"] < 2])}
+    assert even[1]["round"] == 0 and even[2]["round"] == 0        # 1.0 of (0.7, 1.0); 0.6 of (0.5, 0.6)
+
+
+def test_counts_on_the_command_line_are_whole_and_positive():
+    import argparse
+
+    from terratire.perf.common import positive_int
+
+    assert positive_int("3") == 3
+    for bad in ("0", "-2", "1.5", "x"):
+        with pytest.raises(argparse.ArgumentTypeError, match="whole number >= 1"):
+            positive_int(bad)

@@ -88,7 +88,7 @@ def test_quick_compile_flag_turns_off_taichis_control_flow_optimisation(monkeypa
 def test_quick_compile_launches_an_interval_as_two_kernels():
     """Without the control-flow optimisation the fused interval kernel compiles 2-3x slower
     than the tire's and the terrain's apart, so --quick-compile's runs take two launches;
-    optimised runs keep one, and either can be asked for (tests/test_fast_update.py shows
+    optimised runs keep one, and either can be asked for (tests/test_fast_update_plans.py shows
     all three give the same soil bit for bit)."""
     from terratire.engine.simulation import interval_launch
 
