@@ -32,7 +32,7 @@ import time
 from pathlib import Path
 from typing import Dict, List, Sequence, Tuple
 
-from .common import positive_int, print_table, write_results
+from .common import positive_int, print_table, rolling_run, sets_run_keys, upper_middle, write_results
 
 SCENARIO = "rolling_ltx"
 DEFAULT_VARIANTS: Tuple[Tuple[str, Tuple[str, ...]], ...] = (
@@ -40,8 +40,6 @@ DEFAULT_VARIANTS: Tuple[Tuple[str, Tuple[str, ...]], ...] = (
     ("exact", ("stress.update=exact",)),
     ("no-soil", ("coupling.terrain=false",)),
 )
-
-
 WARMUP = 100
 
 
@@ -49,20 +47,11 @@ def measure(threads: int, variants: Sequence[Tuple[str, Sequence[str]]], rounds:
             warmup: int = WARMUP, scenario: str = SCENARIO) -> List[Dict]:
     """Per variant: its overrides and the wall/sim of each of its ``rounds`` blocks."""
     from ..engine import backend
-    from ..engine.config import load_scenario
-    from ..engine.drivers import apply_drivers
-    from ..engine.simulation import WheelRun
 
     backend.init("cpu", threads, "f32")
     built = []
     for name, overrides in variants:
-        sc, _ = load_scenario(scenario, ["run.precision=f32"] + list(overrides))
-        run = WheelRun(sc)
-        drivers = sc.phases[-1].drivers
-        run.place(drivers)
-        apply_drivers(run.tire, drivers)
-        for _ in range(warmup):                 # compiles the kernels; the rolling settles
-            run.interval(0, drivers)
+        run, drivers = rolling_run(scenario, overrides, warmup)
         built.append((name, list(overrides), run, drivers, []))
     backend.sync()
     for k in range(rounds):
@@ -77,15 +66,12 @@ def measure(threads: int, variants: Sequence[Tuple[str, Sequence[str]]], rounds:
 
 
 def summarise(rows: List[Dict]) -> List[Dict]:
-    """Each row's fastest and median block (the upper middle one of an even count, as
+    """Each row's fastest and median block (perf.common.upper_middle, as
     bench_rolling.median_rows takes its median round), and its median's ratio to the
     first row's."""
-    def median(v):
-        return sorted(v)[len(v) // 2]
-
-    base = median(rows[0]["wall_per_sim"])
-    return [{**r, "fastest": min(r["wall_per_sim"]), "median": median(r["wall_per_sim"]),
-             "ratio_to_first": median(r["wall_per_sim"]) / base} for r in rows]
+    base = upper_middle(rows[0]["wall_per_sim"])
+    return [{**r, "fastest": min(r["wall_per_sim"]), "median": upper_middle(r["wall_per_sim"]),
+             "ratio_to_first": upper_middle(r["wall_per_sim"]) / base} for r in rows]
 
 
 def main(threads=2, rounds=12, block=48, variants=DEFAULT_VARIANTS, out_dir=Path("perf/results")):
@@ -110,7 +96,7 @@ def parse_variants(specs) -> Tuple[Tuple[str, Tuple[str, ...]], ...]:
         bad = [o for o in overrides if "=" not in o]
         if bad:
             raise SystemExit(f"ab_rolling: --variant {name}: {bad[0]!r} is not KEY=VALUE")
-        run_keys = [o for o in overrides if o.split("=", 1)[0].strip().startswith("run.")]
+        run_keys = [o for o in overrides if sets_run_keys([o])]
         if run_keys:
             raise SystemExit(f"ab_rolling: --variant {name}: {run_keys[0]!r}: run.* keys are not taken "
                              "(every variant shares the one backend: CPU, f32, --threads)")

@@ -31,9 +31,9 @@ time_stages).
                                            [--repeats 1]
 
 ``--repeats R`` measures every row R times, round after round, and reports each row's
-median round (median_rows): the development VM drifts by up to 2x within minutes, so a thread ratio from
-single rows minutes apart can read the drift (perf/ab_rolling times variants of one
-thread count in alternating blocks).
+median round (median_rows): the development VM drifts by up to 2x within minutes, so a
+thread ratio from single rows minutes apart can read the drift (perf/ab_rolling times
+variants of one thread count in alternating blocks).
 """
 from __future__ import annotations
 
@@ -41,7 +41,7 @@ import argparse
 import time
 from pathlib import Path
 
-from .common import positive_int, print_table, write_results
+from .common import positive_int, print_table, upper_middle, write_results
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "configs" / "scenarios"
 CASES = {"reference": SCENARIOS / "rolling_ltx.yaml", "exact": SCENARIOS / "rolling_ltx.yaml",
@@ -179,11 +179,8 @@ def median_rows(samples):
     groups = {}
     for r in samples:
         groups.setdefault((r["case"], r["precision"], r["threads"]), []).append(r)
-    rows = []
-    for group in groups.values():
-        ordered = sorted(group, key=lambda r: r["wall_per_sim"])
-        rows.append(ordered[len(ordered) // 2] | {"wall_per_sim_samples": [r["wall_per_sim"] for r in group]})
-    return rows
+    return [upper_middle(group, key=lambda r: r["wall_per_sim"])
+            | {"wall_per_sim_samples": [r["wall_per_sim"] for r in group]} for group in groups.values()]
 
 
 def main(threads=(1, 2), precisions=("f32",), arch="cpu", seconds=2.0, out_dir=Path("perf/results"),

@@ -40,6 +40,36 @@ def best_time(fn, repeats: int = 3) -> float:
     return best
 
 
+def sets_run_keys(overrides) -> bool:
+    """Whether ``--set`` overrides name a ``run.*`` key, which a benchmark with its own fixed
+    backend (CPU, f32, its --threads) cannot apply."""
+    return any(o.split("=", 1)[0].strip().startswith("run.") for o in overrides)
+
+
+def upper_middle(items, key=None):
+    """The median item, the upper middle one of an even count: an item that was measured
+    (a block, a round), not the mean of two."""
+    return sorted(items, key=key)[len(items) // 2]
+
+
+def rolling_run(scenario, overrides, warmup: int, **wheel_run_options):
+    """A WheelRun of ``scenario`` (in f32, with ``overrides``) placed with its last phase's
+    drivers and rolled ``warmup`` intervals (compiles its kernels; the rolling settles), on
+    the backend already started: (run, drivers)."""
+    from ..engine.config import load_scenario
+    from ..engine.drivers import apply_drivers
+    from ..engine.simulation import WheelRun
+
+    sc, _ = load_scenario(scenario, ["run.precision=f32"] + list(overrides))
+    run = WheelRun(sc, **wheel_run_options)
+    drivers = sc.phases[-1].drivers
+    run.place(drivers)
+    apply_drivers(run.tire, drivers)
+    for _ in range(warmup):
+        run.interval(0, drivers)
+    return run, drivers
+
+
 def positive_int(text: str) -> int:
     """argparse type of a count of rounds or intervals: a whole number >= 1."""
     import argparse

@@ -26,15 +26,10 @@ import re
 import time
 from pathlib import Path
 
-from .common import print_table, write_results
+from .common import print_table, rolling_run, sets_run_keys, write_results
 
 SCENARIO = "rolling_ltx"
 RUN_KEYS_REFUSED = "--set run.* is not taken: the profile's backend is the CPU, f32, on --threads"
-
-
-def refuses(overrides) -> bool:
-    """Whether ``overrides`` set a ``run.*`` key, which the profile's fixed backend does not take."""
-    return any(o.split("=", 1)[0].startswith("run.") for o in overrides)
 
 
 ROW = re.compile(r"\[\s*([\d.]+)%\s+([\d.]+) s\s+(\d+)x \|\s*([\d.]+)\s+([\d.]+)\s+([\d.]+) ms\] (\S+)")
@@ -44,20 +39,11 @@ def profile(threads: int, intervals: int, warmup: int, overrides, scenario: str 
     import taichi as ti
 
     from ..engine import backend
-    from ..engine.config import load_scenario
-    from ..engine.drivers import apply_drivers
-    from ..engine.simulation import WheelRun
 
-    if refuses(overrides):
+    if sets_run_keys(overrides):
         raise ValueError(RUN_KEYS_REFUSED)
     backend.init("cpu", threads, "f32", profile=True)
-    sc, _ = load_scenario(scenario, ["run.precision=f32"] + list(overrides))
-    run = WheelRun(sc, time_stages=True)
-    roll = sc.phases[-1].drivers
-    run.place(roll)
-    apply_drivers(run.tire, roll)
-    for _ in range(warmup):
-        run.interval(0, roll)
+    run, roll = rolling_run(scenario, overrides, warmup, time_stages=True)
     backend.sync()
     ti.profiler.clear_kernel_profiler_info()
     t0 = time.perf_counter()
@@ -102,6 +88,6 @@ if __name__ == "__main__":
                     help="scenario override, as terratire run's --set")
     ap.add_argument("--out", type=Path, default=Path("perf/results"))
     a = ap.parse_args()
-    if refuses(a.overrides):
+    if sets_run_keys(a.overrides):
         ap.error(RUN_KEYS_REFUSED)
     main(a.threads, a.intervals, a.warmup, a.overrides, a.out)
