@@ -12,13 +12,25 @@ import pytest
 os.environ.setdefault("TI_LOG_LEVEL", "error")
 REPO = Path(__file__).resolve().parent.parent
 
-# The tests compile their kernels into a cache of their own (git-ignored), never into the
-# user's ~/.cache/taichi: every grid shape and option set of the suite compiles its own
-# kernels, about 100 MB, which would evict the user's (Taichi trims its cache least
-# recently used past 100 MB).  Set in the environment before any ti.init, so worker
-# processes (sweep --jobs) and CLI runs in the tests inherit it; 512 MB so that the suite
-# never trims its own kernels.  No version check either: it writes ~/.cache/taichi/version_info.
-TEST_KERNEL_CACHE = REPO / ".taichi_cache" / "tests"
+# The tests compile their kernels into a pinned cache of their own (as STYLE.md asks), never
+# into the user's ~/.cache/taichi: every grid shape and option set of the suite compiles its
+# own kernels, about 160 MB, which would evict the user's (Taichi trims its cache least
+# recently used past 100 MB).  The cache is per user, not per checkout
+# (TERRATIRE_TEST_KERNEL_CACHE moves it): Taichi keys a kernel by its code and compile
+# options, so a fresh clone, as CI's .ci/run makes, loads what an earlier clone compiled
+# instead of compiling it again, and compiling is most of a cold suite's time.  Delete it at
+# will (and an old clone's .taichi_cache/tests).  Set in the environment before any ti.init,
+# so worker processes (sweep --jobs) and CLI runs in the tests inherit it; 512 MB so that
+# the suite never trims its own kernels.  No version check either: it writes
+# ~/.cache/taichi/version_info.
+def _test_kernel_cache() -> Path:
+    if os.environ.get("TERRATIRE_TEST_KERNEL_CACHE"):      # absolute: CI's wheel tests run elsewhere
+        return Path(os.environ["TERRATIRE_TEST_KERNEL_CACHE"]).expanduser().resolve()
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "terratire" / "test-kernels"
+
+
+TEST_KERNEL_CACHE = _test_kernel_cache()
 os.environ["TI_OFFLINE_CACHE_FILE_PATH"] = str(TEST_KERNEL_CACHE)
 os.environ["TI_OFFLINE_CACHE_MAX_SIZE_OF_FILES"] = str(512 * 1024 * 1024)
 os.environ["TI_SKIP_VERSION_CHECK"] = "ON"

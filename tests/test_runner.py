@@ -1,5 +1,6 @@
 """The runner's one registry of scenario kinds, its typed result, the summary screen of every
 kind, shipped scenarios by name, and the tests' own kernel cache."""
+import os
 from pathlib import Path
 
 import pytest
@@ -93,7 +94,8 @@ def test_a_file_that_exists_wins_over_a_shipped_name(repo, tmp_path, monkeypatch
 
 
 def test_tests_compile_into_their_own_kernel_cache(repo, tmp_path, monkeypatch):
-    """The tests' kernels go to <repo>/.taichi_cache/tests (conftest), and the library keeps
+    """The tests' kernels go to a cache of their own (conftest: per user, shared by clones,
+    outside the checkout and outside ~/.cache/taichi), and the library keeps
     Taichi's own cache policy: it no longer raises the 100 MB cap; TERRATIRE_TI_CACHE_DIR
     moves its kernels to a folder of their own."""
     import taichi as ti
@@ -102,7 +104,12 @@ def test_tests_compile_into_their_own_kernel_cache(repo, tmp_path, monkeypatch):
 
     backend.init("cpu", 1, "f64")
     cfg = ti.lang.impl.current_cfg()
-    assert Path(cfg.offline_cache_file_path) == repo / ".taichi_cache" / "tests" and cfg.offline_cache
+    tests_cache = Path(cfg.offline_cache_file_path).resolve()
+    assert cfg.offline_cache
+    assert not tests_cache.is_relative_to((Path.home() / ".cache" / "taichi").resolve())   # not the user's
+    if not os.environ.get("TERRATIRE_TEST_KERNEL_CACHE"):        # per user, so clones share it
+        assert tests_cache.parts[-2:] == ("terratire", "test-kernels")
+        assert not tests_cache.is_relative_to(repo.resolve())
     monkeypatch.delenv("TI_OFFLINE_CACHE_MAX_SIZE_OF_FILES")
     monkeypatch.setenv("TERRATIRE_TI_CACHE_DIR", str(tmp_path / "kernels"))
     backend.init("cpu", 1, "f64")

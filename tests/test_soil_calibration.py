@@ -99,11 +99,16 @@ def test_reused_terrain_gives_the_fresh_plate_run(ti64, repo):
     assert np.all(np.abs(reused / path.sinkage(base) - 1.0) > 0.1)     # and the swap did change the soil
 
 
-@pytest.mark.slow   # one fit iteration per stage, at nu 6 and 5.5: about 200 plate runs, 2-4 min
+# One fit iteration per stage at nu 6 and 5.5, and four fit pressures, not the default 13:
+# a plate run loads one staircase step per fit pressure, and the fit has fewer residuals, so
+# it takes 135 plate runs in about 42 s instead of about 200 in 1.5-3.5 min; the check's 25
+# pressures still read every point between (largest error 5.2 % on 2026-12-23).
+@pytest.mark.slow
 def test_calibrate_soil_command_writes_a_loadable_soil(repo, tmp_path, capsys):
     out = tmp_path / "sandy.yaml"
     rc = main(["calibrate", "soil", str(repo / "configs/soils/sandy_loam_11.yaml"), "--out", str(out),
-               "--iterations", "1", "--max-density", "2100", "--threads", "2"])
+               "--iterations", "1", "--max-density", "2100", "--threads", "2",
+               "--pressures", "30000", "70000", "110000", "150000"])
     assert rc == 0
     text = capsys.readouterr().out
     assert "largest error" in text and str(out) in text
