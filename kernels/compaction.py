@@ -187,10 +187,12 @@ def func_compact_cell(
         if s_new > sigma_peak_io[i, j, k]:
             sigma_peak_io[i, j, k] = s_new
         de_p = s_avg * cell_area * dh_p
-        energy_io[i, j, k] += de
+        # a load and a store, not +=: a cell has one writer (its column's iteration), and in a
+        # parallel task Taichi makes += on a field an atomic add (kernels/soil_flow.py says more)
+        energy_io[i, j, k] = energy_io[i, j, k] + de
         if rp_new != rp_old:              # plastic state moved (else nothing to store)
             rho_p_io[i, j, k] = rp_new
-            energy_plastic_io[i, j, k] += de_p
+            energy_plastic_io[i, j, k] = energy_plastic_io[i, j, k] + de_p
         power_out[i, j, k] = de * inv_dt
         h = m / rho_new
     return de, de_p, h

@@ -78,11 +78,11 @@ def func_spread_berm(i, j, start, s: ti.template(), share, axis: ti.template(), 
                     ii, jj = c, j
                 # an untouched column's memory is its surface: it rises with the berm
                 if lowest_io[ii, jj] >= berm_io[ii, jj] - 1e-9:
-                    lowest_io[ii, jj] += each
-                berm_io[ii, jj] += each
-                offset_io[ii, jj] += each
-                surface_io[ii, jj] += each
-                surface_change_io[ii, jj] += each
+                    lowest_io[ii, jj] = lowest_io[ii, jj] + each
+                berm_io[ii, jj] = berm_io[ii, jj] + each
+                offset_io[ii, jj] = offset_io[ii, jj] + each
+                surface_io[ii, jj] = surface_io[ii, jj] + each
+                surface_change_io[ii, jj] = surface_change_io[ii, jj] + each
             else:
                 lost += each
     return lost
@@ -124,7 +124,10 @@ def func_displace(
     # on its own line (func_find_berm and func_spread_berm never leave it), so lines are
     # independent and each is summed in one fixed order.  Columns of one line in parallel
     # would add to the same berm columns in thread order: the berms, the surface and the
-    # memory would differ in their last bits from run to run on two threads.
+    # memory would differ in their last bits from run to run on two threads.  So each field
+    # update below has one writer, and is written as a load and a store: in a parallel task
+    # Taichi makes += on a field an atomic add (a compare-and-swap loop for floats on the
+    # CPU) whatever the writers.
     for line in range(u[2 * along], u[2 * along + 1]):
         moved = ti.Vector([0.0, 0.0, 0.0])
         for c in range(u[2 * axis], u[2 * axis + 1]):
@@ -134,7 +137,7 @@ def func_displace(
             moved += func_displace_column(prm, h0, cell_area, axis, n_cols, lo, hi, nz, mass_in, rho_p_in, i, j,
                                           lowest_io, displaced_io, berm_from_io, berm_io, offset_io, surface_io,
                                           surface_change_io, displacement_work_io)
-        flow_io[line] += moved
+        flow_io[line] = flow_io[line] + moved
 
 
 @ti.func
@@ -164,13 +167,14 @@ def func_displace_column(prm, h0, cell_area, axis: ti.template(), n_cols: ti.tem
             # on Bekker's virgin line whenever d grows (d grows only with z_u); when the
             # compaction catches up and d shrinks, its work shrinks in proportion
             if delta > 0.0:
-                displacement_work_io[i, j] += ct.func_bekker_pressure(z_u, prm.k, prm.n) * delta * cell_area
+                displacement_work_io[i, j] = (displacement_work_io[i, j]
+                                              + ct.func_bekker_pressure(z_u, prm.k, prm.n) * delta * cell_area)
             else:
-                displacement_work_io[i, j] *= d_new / displaced_io[i, j]
+                displacement_work_io[i, j] *= d_new / displaced_io[i, j]      # (Taichi has no atomic *=)
             displaced_io[i, j] = d_new
-            offset_io[i, j] -= delta
-            surface_io[i, j] -= delta
-            surface_change_io[i, j] -= delta
+            offset_io[i, j] = offset_io[i, j] - delta
+            surface_io[i, j] = surface_io[i, j] - delta
+            surface_change_io[i, j] = surface_change_io[i, j] - delta
             lost = func_spread_berm(i, j, sides[0], -1, 0.5 * delta, axis, n_cols, berm_io, lowest_io,
                                     offset_io, surface_io, surface_change_io)
             lost += func_spread_berm(i, j, sides[1], 1, 0.5 * delta, axis, n_cols, berm_io, lowest_io,
