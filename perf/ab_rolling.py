@@ -69,9 +69,9 @@ def summarise(rows: List[Dict]) -> List[Dict]:
     """Each row's fastest and median block (perf.common.upper_middle, as
     bench_rolling.median_rows takes its median round), and its median's ratio to the
     first row's."""
-    base = upper_middle(rows[0]["wall_per_sim"])
-    return [{**r, "fastest": min(r["wall_per_sim"]), "median": upper_middle(r["wall_per_sim"]),
-             "ratio_to_first": upper_middle(r["wall_per_sim"]) / base} for r in rows]
+    medians = [upper_middle(r["wall_per_sim"]) for r in rows]
+    return [{**r, "fastest": min(r["wall_per_sim"]), "median": m, "ratio_to_first": m / medians[0]}
+            for r, m in zip(rows, medians)]
 
 
 def main(threads=2, rounds=12, block=48, variants=DEFAULT_VARIANTS, out_dir=Path("perf/results")):
