@@ -137,6 +137,19 @@ def fast_schedule(top_depths, quadrature, nus, spacing: float, dt: float = FAST_
     return bands
 
 
+# A group of cells whose footprint quadrature has at least this many points a load sums
+# over its loads' sub-points with the point-load kernel (kernels.subsoil_stress.SubPointList):
+# the main job's top cell (3 x 10) ran 5-10 % faster so (docs/performance.md); a few
+# points (cell 1's 1 x 4) are cheaper in the footprint kernel than as a list 4x as long.
+SUB_POINTS_MIN = 8
+
+
+def sub_point_lists(groups, max_loads: int) -> tuple:
+    """Per stress group (or a band's run; Terrain.stress_groups' tuples): its SubPointList,
+    or None where it sums through the footprint kernel."""
+    return tuple(ks.SubPointList(max_loads, g[6], g[7]) if g[6] * g[7] >= SUB_POINTS_MIN else None for g in groups)
+
+
 class FastBand:
     """One depth band of the fast update: cells [k0, k1), updated every ``period``
     intervals, summed on nodes ``c`` columns apart (c = 1: on every column).
@@ -170,6 +183,8 @@ class FastBand:
         self.k0, self.k1, self.period, self.c, self.reach, self.runs = int(k0), int(k1), int(period), int(c), \
             float(reach), tuple(runs)
         n = int(max_loads)
+        self.sub_points = sub_point_lists(self.runs, n)
+        self.sub_used = tuple(sub is not None for sub in self.sub_points)     # (static, for the kernels)
         self.xy, self.force = ks.load_fields(n)
         self.axis, self.half = ks.footprint_fields(n)
         self.count = ti.field(ti.i32, ())
@@ -358,6 +373,8 @@ class Terrain(backend.StateBlock):
         self.load_xy, self.load_force = ks.load_fields(self.max_loads)   # SOA: see func_sum_loads
         self.load_axis, self.load_half = ks.footprint_fields(self.max_loads)
         self.load_count = ti.field(ti.i32, ())
+        self.sub_points = sub_point_lists(self.stress_groups, self.max_loads)
+        self.sub_used = tuple(sub is not None for sub in self.sub_points)     # (static, for the kernels)
         self.bbox = ti.Vector.field(4, float, ())
         self.region = ti.Vector.field(4, ti.i32, 3)   # columns in reach: now, last update, the one before
         self.stress_cap = ti.field(float, ())   # Pa; 0 = no cap (see func_stress_grid)
@@ -504,6 +521,10 @@ class Terrain(backend.StateBlock):
                 getattr(self, name).fill(0)
         for band in self.bands:
             for f in (band.xy, band.force, band.axis, band.half, band.bbox):
+                f.fill(0)
+        for sub in [s for s in self.sub_points if s is not None] + \
+                [s for band in self.bands for s in band.sub_points if s is not None]:
+            for f in (sub.xy, sub.force, sub.count):
                 f.fill(0)
         self._decay_dt = None
         self.flow_contact = None

@@ -221,7 +221,7 @@ def func_compact(
     """Advance the cells by dt under ``sigma_in`` and rebuild heights, depths, surface.
 
     Only the columns of the union of ``region_in[0..2]`` (the loads' reach now and at the
-    two updates before, see kernels.subsoil_stress.func_prepare_loads) are visited:
+    two updates before, see kernels.subsoil_stress.func_box_region) are visited:
     every other column has had zero stress for two updates and nothing left to change.
 
     ``surface_change_out[i, j]`` is the column's surface rise over this update (0 for the

@@ -155,6 +155,46 @@ def footprint_fields(n: int):
             ti.Vector.field(2, float, n, layout=ti.Layout.SOA))
 
 
+@ti.data_oriented
+class SubPointList:
+    """A load list's footprints as their midpoint-rule sub-points (``m_along`` x ``m_across``
+    per load, as func_sum_footprints spreads them), each with its share of the force:
+    room for ``n_loads`` loads, and the count made (func_expand_footprints).
+
+    Why: summed over this list with func_sum_loads (SOA loads, a loop LLVM vectorises), the
+    top cell of the main job (3 x 10 points a load) ran 5-10 % faster than through the
+    footprint kernel's unrolled points, for the same pairs (docs/performance.md)."""
+
+    def __init__(self, n_loads: int, m_along: int, m_across: int):
+        self.m_along, self.m_across = int(m_along), int(m_across)
+        self.xy, self.force = load_fields(max(1, int(n_loads) * self.m_along * self.m_across))
+        self.count = ti.field(ti.i32, ())
+
+
+@ti.func
+def func_expand_footprints(load_xy_in: ti.template(), load_force_in: ti.template(), load_axis_in: ti.template(),
+                           load_half_in: ti.template(), n_loads, sub: ti.template()):
+    """The first ``n_loads`` loads' sub-points into ``sub`` (a SubPointList), for a caller's
+    serial loop: the points and shares of func_sum_footprints, load after load (loops, not
+    unrolled: a few thousand points once an interval, where 30 unrolled copies only added
+    compile time)."""
+    ma, mc = ti.static(sub.m_along, sub.m_across)
+    share = 1.0 / (ma * mc)
+    for k in range(n_loads):
+        e = load_axis_in[k]
+        h = load_half_in[k]
+        c = load_xy_in[k]
+        f = load_force_in[k] * share
+        for a in range(ma):
+            u = ((2 * a + 1) / ma - 1.0) * h[0]
+            for b in range(mc):
+                w = ((2 * b + 1) / mc - 1.0) * h[1]
+                m = (k * ma + a) * mc + b
+                sub.xy[m] = ti.Vector([c[0] + u * e[0] - w * e[1], c[1] + u * e[1] + w * e[0]])
+                sub.force[m] = f
+    sub.count[None] = n_loads * ma * mc
+
+
 @ti.kernel
 def kernel_stress_points(
     # Model:
@@ -173,32 +213,19 @@ def kernel_stress_points(
 
 
 @ti.func
-def func_prepare_loads(
-    load_xy_in: ti.template(), load_half_in: ti.template(), count_in: ti.template(), reach: float,
-    origin_x: float, origin_y: float, spacing: float, nx: ti.i32, ny: ti.i32, bbox_out: ti.template(),
-    region_io: ti.template(),
-):
-    """Bounding box of the loads and the columns they reach, in one serial launch.
-
-    ``bbox_out[None]`` = (xmin, xmax, ymin, ymax) of the loads, their footprints included.  ``region_io``: [0] the
-    columns within ``reach`` of the box now, [1] and [2] the two updates before.
-    ``reach`` = (largest cutoff factor) x (deepest cell depth), m.  A region is
-    (i0, i1, j0, j1), half-open; empty without loads.  Stress is evaluated on the union of
-    now and before (so cells that leave the reach are set back to zero once), compaction
-    on the union of all three (so they are compacted under zero stress once more and
-    their power returns to zero).
-    """
-    ti.loop_config(serialize=True)
-    for _ in range(1):
-        func_box_region(load_xy_in, load_half_in, count_in[None], reach, origin_x, origin_y, spacing, nx, ny,
-                        bbox_out, region_io)
-
-
-@ti.func
 def func_box_region(load_xy_in: ti.template(), load_half_in: ti.template(), n_loads, reach: float,
                     origin_x: float, origin_y: float, spacing: float, nx: ti.i32, ny: ti.i32,
                     bbox_out: ti.template(), region_io: ti.template()):
-    """func_prepare_loads' body, for a caller's own serial loop (no top-level loop here)."""
+    """Bounding box of the loads and the columns they reach, for a caller's serial loop (no
+    top-level loop here: kernels.terrain_update.func_terrain_prepare, func_fast_schedule).
+
+    ``bbox_out[None]`` = (xmin, xmax, ymin, ymax) of the loads, their footprints included.
+    ``region_io``: [0] the columns within ``reach`` of the box now, [1] and [2] the two
+    updates before.  ``reach`` = (largest cutoff factor) x (deepest cell depth), m.  A
+    region is (i0, i1, j0, j1), half-open; empty without loads.  Stress is evaluated on the
+    union of now and before (so cells that leave the reach are set back to zero once),
+    compaction on the union of all three (so they are compacted under zero stress once
+    more and their power returns to zero)."""
     lo = ti.Vector([1e30, 1e30])
     hi = ti.Vector([-1e30, -1e30])
     for k in range(n_loads):

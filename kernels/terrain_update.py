@@ -29,21 +29,43 @@ from . import subsoil_stress as ss
 
 @ti.func
 def func_terrain_prepare(terrain: ti.template()):
-    """The loads' box and the columns they reach (kernels.subsoil_stress.func_prepare_loads)."""
-    ss.func_prepare_loads(terrain.load_xy, terrain.load_half, terrain.load_count, ti.static(terrain.reach),
-                          ti.static(terrain.origin[0]), ti.static(terrain.origin[1]), ti.static(terrain.dx),
-                          ti.static(terrain.shape[0]), ti.static(terrain.shape[1]), terrain.bbox, terrain.region)
+    """The loads' box and the columns they reach (kernels.subsoil_stress.func_box_region),
+    and the sub-points of the groups that sum them (func_expand_terrain_loads), in one
+    serial task."""
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        ss.func_box_region(terrain.load_xy, terrain.load_half, terrain.load_count[None], ti.static(terrain.reach),
+                           ti.static(terrain.origin[0]), ti.static(terrain.origin[1]), ti.static(terrain.dx),
+                           ti.static(terrain.shape[0]), ti.static(terrain.shape[1]), terrain.bbox, terrain.region)
+        func_expand_terrain_loads(terrain)
+
+
+@ti.func
+def func_expand_terrain_loads(terrain: ti.template()):
+    """The terrain's load list as sub-points for each stress group that sums them
+    (kernels.subsoil_stress.SubPointList), for a caller's serial loop."""
+    for n in ti.static(range(len(terrain.sub_points))):
+        if ti.static(terrain.sub_used[n]):
+            ss.func_expand_footprints(terrain.load_xy, terrain.load_force, terrain.load_axis, terrain.load_half,
+                                      terrain.load_count[None], terrain.sub_points[n])
 
 
 @ti.func
 def func_terrain_stress(terrain: ti.template()):
     """sigma of every cell by direct summation, one task per run of cells with one nu."""
     # (nu, 2 nu or -1, cutoff factor, lanes, k0, k1, footprint points along, across)
-    for g in ti.static(terrain.stress_groups):
-        ss.func_stress_grid(g[0], g[1], g[2], g[3], ti.static(terrain.origin[0]), ti.static(terrain.origin[1]),
-                            ti.static(terrain.dx), g[4], g[5], terrain.depth, terrain.load_xy, terrain.load_force,
-                            terrain.load_axis, terrain.load_half, g[6], g[7], terrain.load_count, terrain.bbox,
-                            terrain.stress_cap, terrain.region, terrain.sigma)
+    for n, g in ti.static(enumerate(terrain.stress_groups)):
+        if ti.static(terrain.sub_used[n]):     # its footprints as sub-points, summed as point loads
+            ss.func_stress_grid(g[0], g[1], g[2], g[3], ti.static(terrain.origin[0]), ti.static(terrain.origin[1]),
+                                ti.static(terrain.dx), g[4], g[5], terrain.depth, terrain.sub_points[n].xy,
+                                terrain.sub_points[n].force, terrain.load_axis, terrain.load_half, 1, 1,
+                                terrain.sub_points[n].count, terrain.bbox,
+                                terrain.stress_cap, terrain.region, terrain.sigma)
+        else:
+            ss.func_stress_grid(g[0], g[1], g[2], g[3], ti.static(terrain.origin[0]), ti.static(terrain.origin[1]),
+                                ti.static(terrain.dx), g[4], g[5], terrain.depth, terrain.load_xy, terrain.load_force,
+                                terrain.load_axis, terrain.load_half, g[6], g[7], terrain.load_count, terrain.bbox,
+                                terrain.stress_cap, terrain.region, terrain.sigma)
 
 
 @ti.func
@@ -134,7 +156,7 @@ def func_fast_schedule(terrain: ti.template(), dt, flush: ti.template()):
     stress, their plastic compaction and its work all follow the peaks of the load, which
     a rolling tire's nodes make oscillate by several per cent at the rate they pass); a band
     whose period is up takes it, with its box and regions (now, last update, the one
-    before: as kernels.subsoil_stress.func_prepare_loads), its interval dt and the decay
+    before: as kernels.subsoil_stress.func_box_region), its interval dt and the decay
     exp(-dt / tau) of its cells.  A band is due early when the total load differs from its
     last update's by more than ``terrain.fast_load_change`` of it (a wheel dropped onto
     the soil, a step in the load).  A band not due gets empty regions: its stress and
@@ -180,6 +202,9 @@ def func_fast_schedule(terrain: ti.template(), dt, flush: ti.template()):
                                    ti.static(terrain.shape[1]), b.bbox, b.region)
                 s_u = ss.func_union(b.region[0], b.region[1])
                 c_u = ss.func_union(s_u, b.region[2])
+                for n in ti.static(range(len(b.sub_points))):
+                    if ti.static(b.sub_used[n]):
+                        ss.func_expand_footprints(b.xy, b.force, b.axis, b.half, b.count[None], b.sub_points[n])
                 b.sregion[None] = s_u
                 b.cregion[None] = c_u
                 dt_b = b.elapsed[None] * dt
@@ -261,10 +286,16 @@ def func_band_stress_column(terrain: ti.template(), b: ti.template(), i, j):
     bb = b.bbox[None]
     cap = b.cap[None]
     n_loads = b.count[None]
-    for g in ti.static(b.runs):
-        ss.func_stress_column(g[0], g[1], g[2], g[3], ti.static(terrain.origin[0]), ti.static(terrain.origin[1]),
-                              ti.static(terrain.dx), g[4], g[5], terrain.depth, b.xy, b.force, b.axis, b.half, g[6],
-                              g[7], n_loads, bb, cap, i, j, terrain.sigma)
+    for n, g in ti.static(enumerate(b.runs)):
+        if ti.static(b.sub_used[n]):           # its footprints as sub-points (func_fast_schedule)
+            ss.func_stress_column(g[0], g[1], g[2], g[3], ti.static(terrain.origin[0]), ti.static(terrain.origin[1]),
+                                  ti.static(terrain.dx), g[4], g[5], terrain.depth, b.sub_points[n].xy,
+                                  b.sub_points[n].force, b.axis, b.half, 1, 1, b.sub_points[n].count[None], bb, cap,
+                                  i, j, terrain.sigma)
+        else:
+            ss.func_stress_column(g[0], g[1], g[2], g[3], ti.static(terrain.origin[0]), ti.static(terrain.origin[1]),
+                                  ti.static(terrain.dx), g[4], g[5], terrain.depth, b.xy, b.force, b.axis, b.half,
+                                  g[6], g[7], n_loads, bb, cap, i, j, terrain.sigma)
 
 
 @ti.func
