@@ -139,8 +139,10 @@ def fast_schedule(top_depths, quadrature, nus, spacing: float, dt: float = FAST_
 
 # A group of cells whose footprint quadrature has at least this many points a load sums
 # over its loads' sub-points with the point-load kernel (kernels.subsoil_stress.SubPointList):
-# the main job's top cell (3 x 10) ran 5-10 % faster so (docs/performance.md); a few
-# points (cell 1's 1 x 4) are cheaper in the footprint kernel than as a list 4x as long.
+# the main job ran 8-11 % faster so, its top cell (3 x 10) being the one such group
+# (docs/performance.md).  Groups of a few points (cell 1's 1 x 4, cells 2-4's 1 x 2) keep
+# the footprint kernel: not measured, but their list would be 2-4x as long and their
+# columns are 5x as many as the top cell's, where the lists' expansion costs nothing.
 SUB_POINTS_MIN = 8
 
 
@@ -314,7 +316,8 @@ class Terrain(backend.StateBlock):
         # or -1, cutoff factor, depth lanes, k0, k1, points along, points across).
         # ``footprint_m`` (the largest load footprint, along and across) spreads each load
         # over its footprint where a cell is shallow enough to see it (the top few layers;
-        # kernels.subsoil_stress.func_sum_footprints); deeper cells take the point load.
+        # kernels.subsoil_stress.func_sum_footprints, or as listed sub-points where a group
+        # needs SUB_POINTS_MIN or more a load); deeper cells take the point load.
         self.footprint_m = tuple(float(v) for v in footprint_m) if footprint_m is not None else (0.0, 0.0)
         self.stress_groups = tuple(
             (nu, ks.nu_quarters(nu), ks.cutoff_factor(nu, stress.cutoff), ks.depth_lanes(k1 - k0), int(k0), int(k1),
@@ -511,7 +514,8 @@ class Terrain(backend.StateBlock):
     def renew(self) -> None:
         """The state of a new Terrain of this soil, field for field: :meth:`reset`, and what
         it leaves as the last run left it (the load list past its count, the loads' box, the
-        decay caches, the fast update's band heights and the bands' held loads: each written
+        decay caches, the fast update's band heights, the bands' held loads and the lists of
+        sub-points: each written
         before it is read, cleared all the same; tests/test_study.py compares a rewound run
         with a new one, tests/test_stress_api.py a reused Terrain with a new one)."""
         self.reset()

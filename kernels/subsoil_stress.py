@@ -162,7 +162,7 @@ class SubPointList:
     room for ``n_loads`` loads, and the count made (func_expand_footprints).
 
     Why: summed over this list with func_sum_loads (SOA loads, a loop LLVM vectorises), the
-    top cell of the main job (3 x 10 points a load) ran 5-10 % faster than through the
+    main job (whose top cell takes 3 x 10 points a load) ran 8-11 % faster than through the
     footprint kernel's unrolled points, for the same pairs (docs/performance.md)."""
 
     def __init__(self, n_loads: int, m_along: int, m_across: int):
