@@ -146,10 +146,12 @@ def fast_schedule(top_depths, quadrature, nus, spacing: float, dt: float = FAST_
 SUB_POINTS_MIN = 8
 
 
-def sub_point_lists(groups, max_loads: int) -> tuple:
-    """Per stress group (or a band's run; Terrain.stress_groups' tuples): its SubPointList,
-    or None where it sums through the footprint kernel."""
-    return tuple(ks.SubPointList(max_loads, g[6], g[7]) if g[6] * g[7] >= SUB_POINTS_MIN else None for g in groups)
+def sub_point_lists(groups, max_loads: int) -> Tuple[tuple, Tuple[bool, ...]]:
+    """(lists, used): per stress group (or a band's run; Terrain.stress_groups' tuples) its
+    SubPointList, or None where it sums through the footprint kernel, and whether it has
+    one (static, for the kernels: Taichi cannot test ``is None``)."""
+    lists = tuple(ks.SubPointList(max_loads, g[6], g[7]) if g[6] * g[7] >= SUB_POINTS_MIN else None for g in groups)
+    return lists, tuple(sub is not None for sub in lists)
 
 
 class FastBand:
@@ -185,8 +187,7 @@ class FastBand:
         self.k0, self.k1, self.period, self.c, self.reach, self.runs = int(k0), int(k1), int(period), int(c), \
             float(reach), tuple(runs)
         n = int(max_loads)
-        self.sub_points = sub_point_lists(self.runs, n)
-        self.sub_used = tuple(sub is not None for sub in self.sub_points)     # (static, for the kernels)
+        self.sub_points, self.sub_used = sub_point_lists(self.runs, n)
         self.xy, self.force = ks.load_fields(n)
         self.axis, self.half = ks.footprint_fields(n)
         self.count = ti.field(ti.i32, ())
@@ -376,8 +377,7 @@ class Terrain(backend.StateBlock):
         self.load_xy, self.load_force = ks.load_fields(self.max_loads)   # SOA: see func_sum_loads
         self.load_axis, self.load_half = ks.footprint_fields(self.max_loads)
         self.load_count = ti.field(ti.i32, ())
-        self.sub_points = sub_point_lists(self.stress_groups, self.max_loads)
-        self.sub_used = tuple(sub is not None for sub in self.sub_points)     # (static, for the kernels)
+        self.sub_points, self.sub_used = sub_point_lists(self.stress_groups, self.max_loads)
         self.bbox = ti.Vector.field(4, float, ())
         self.region = ti.Vector.field(4, ti.i32, 3)   # columns in reach: now, last update, the one before
         self.stress_cap = ti.field(float, ())   # Pa; 0 = no cap (see func_stress_grid)
