@@ -27,27 +27,44 @@ from . import soil_flow as sf
 from . import subsoil_stress as ss
 
 
+def group_loads(sub_used, sub_points, n: int, group, xy, force, count):
+    """What stress group ``n`` (a row of Terrain.stress_groups or FastBand.runs) sums, chosen
+    at compile time: (xy, force, count field, footprint points along, across).  Its loads'
+    sub-points, one point each, where the group has a list (sub_used[n]; expanded by
+    func_expand_sub_points); else the loads ``xy``, ``force``, ``count`` with the group's
+    own footprint points."""
+    if sub_used[n]:
+        sub = sub_points[n]
+        return sub.xy, sub.force, sub.count, 1, 1
+    return xy, force, count, group[6], group[7]
+
+
 @ti.func
-def func_terrain_prepare(terrain: ti.template()):
-    """The loads' box and the columns they reach (kernels.subsoil_stress.func_box_region),
-    and the sub-points of the groups that sum them (func_expand_terrain_loads), in one
-    serial task."""
+def func_expand_sub_points(sub_used: ti.template(), sub_points: ti.template(), xy: ti.template(),
+                           force: ti.template(), axis: ti.template(), half: ti.template(), n_loads):
+    """A load list (its first ``n_loads``) as sub-points for each stress group that sums them
+    (sub_used[n]: kernels.subsoil_stress.SubPointList), for a caller's serial loop: the
+    terrain's own list (func_terrain_prepare) and each due band's (func_fast_schedule)."""
+    for n in ti.static(range(len(sub_points))):
+        if ti.static(sub_used[n]):
+            ss.func_expand_footprints(xy, force, axis, half, n_loads, sub_points[n])
+
+
+@ti.func
+def func_terrain_prepare(terrain: ti.template(), expand: ti.template()):
+    """The loads' box and the columns they reach (kernels.subsoil_stress.func_box_region)
+    and, with ``expand`` (static), the terrain's sub-points (func_expand_sub_points), in one
+    serial task.  Only the direct sums over every cell read those sub-points (the exact
+    update, Terrain.compute_stress off the FFT path): the fast update's bands expand their
+    own lists, and the FFT path grids the loads."""
     ti.loop_config(serialize=True)
     for _ in range(1):
         ss.func_box_region(terrain.load_xy, terrain.load_half, terrain.load_count[None], ti.static(terrain.reach),
                            ti.static(terrain.origin[0]), ti.static(terrain.origin[1]), ti.static(terrain.dx),
                            ti.static(terrain.shape[0]), ti.static(terrain.shape[1]), terrain.bbox, terrain.region)
-        func_expand_terrain_loads(terrain)
-
-
-@ti.func
-def func_expand_terrain_loads(terrain: ti.template()):
-    """The terrain's load list as sub-points for each stress group that sums them
-    (kernels.subsoil_stress.SubPointList), for a caller's serial loop."""
-    for n in ti.static(range(len(terrain.sub_points))):
-        if ti.static(terrain.sub_used[n]):
-            ss.func_expand_footprints(terrain.load_xy, terrain.load_force, terrain.load_axis, terrain.load_half,
-                                      terrain.load_count[None], terrain.sub_points[n])
+        if ti.static(expand):
+            func_expand_sub_points(terrain.sub_used, terrain.sub_points, terrain.load_xy, terrain.load_force,
+                                   terrain.load_axis, terrain.load_half, terrain.load_count[None])
 
 
 @ti.func
@@ -55,17 +72,12 @@ def func_terrain_stress(terrain: ti.template()):
     """sigma of every cell by direct summation, one task per run of cells with one nu."""
     # (nu, 2 nu or -1, cutoff factor, lanes, k0, k1, footprint points along, across)
     for n, g in ti.static(enumerate(terrain.stress_groups)):
-        if ti.static(terrain.sub_used[n]):     # its footprints as sub-points, summed as point loads
-            ss.func_stress_grid(g[0], g[1], g[2], g[3], ti.static(terrain.origin[0]), ti.static(terrain.origin[1]),
-                                ti.static(terrain.dx), g[4], g[5], terrain.depth, terrain.sub_points[n].xy,
-                                terrain.sub_points[n].force, terrain.load_axis, terrain.load_half, 1, 1,
-                                terrain.sub_points[n].count, terrain.bbox,
-                                terrain.stress_cap, terrain.region, terrain.sigma)
-        else:
-            ss.func_stress_grid(g[0], g[1], g[2], g[3], ti.static(terrain.origin[0]), ti.static(terrain.origin[1]),
-                                ti.static(terrain.dx), g[4], g[5], terrain.depth, terrain.load_xy, terrain.load_force,
-                                terrain.load_axis, terrain.load_half, g[6], g[7], terrain.load_count, terrain.bbox,
-                                terrain.stress_cap, terrain.region, terrain.sigma)
+        xy, force, count, m_along, m_across = ti.static(*group_loads(
+            terrain.sub_used, terrain.sub_points, n, g, terrain.load_xy, terrain.load_force, terrain.load_count))
+        ss.func_stress_grid(g[0], g[1], g[2], g[3], ti.static(terrain.origin[0]), ti.static(terrain.origin[1]),
+                            ti.static(terrain.dx), g[4], g[5], terrain.depth, xy, force, terrain.load_axis,
+                            terrain.load_half, m_along, m_across, count, terrain.bbox, terrain.stress_cap,
+                            terrain.region, terrain.sigma)
 
 
 @ti.func
@@ -104,7 +116,7 @@ def kernel_terrain_displace(terrain: ti.template(), contact: ti.template()):
 @ti.kernel
 def kernel_terrain_stress(terrain: ti.template(), direct: ti.template()):
     """Box and reach of the current loads, then (``direct``) their stress."""
-    func_terrain_prepare(terrain)
+    func_terrain_prepare(terrain, direct)
     if ti.static(direct):
         func_terrain_stress(terrain)
 
@@ -128,7 +140,7 @@ def func_terrain_update(terrain: ti.template(), contact: ti.template(), n_nodes,
     summation, compaction over dt, and (one soil) the displaced soil's berms."""
     ct.func_loads_to_terrain(n_nodes, contact, cap, terrain.load_xy, terrain.load_force, terrain.load_axis,
                              terrain.load_half, terrain.load_count, terrain.stress_cap)
-    func_terrain_prepare(terrain)
+    func_terrain_prepare(terrain, True)
     func_terrain_stress(terrain)
     func_terrain_compact(terrain, dt)
     func_terrain_displace(terrain, contact, terrain.region, 3)
@@ -202,9 +214,7 @@ def func_fast_schedule(terrain: ti.template(), dt, flush: ti.template()):
                                    ti.static(terrain.shape[1]), b.bbox, b.region)
                 s_u = ss.func_union(b.region[0], b.region[1])
                 c_u = ss.func_union(s_u, b.region[2])
-                for n in ti.static(range(len(b.sub_points))):
-                    if ti.static(b.sub_used[n]):
-                        ss.func_expand_footprints(b.xy, b.force, b.axis, b.half, b.count[None], b.sub_points[n])
+                func_expand_sub_points(b.sub_used, b.sub_points, b.xy, b.force, b.axis, b.half, b.count[None])
                 b.sregion[None] = s_u
                 b.cregion[None] = c_u
                 dt_b = b.elapsed[None] * dt
@@ -285,17 +295,12 @@ def func_band_stress_column(terrain: ti.template(), b: ti.template(), i, j):
     footprint points after the other (kernels.subsoil_stress.func_stress_column)."""
     bb = b.bbox[None]
     cap = b.cap[None]
-    n_loads = b.count[None]
     for n, g in ti.static(enumerate(b.runs)):
-        if ti.static(b.sub_used[n]):           # its footprints as sub-points (func_fast_schedule)
-            ss.func_stress_column(g[0], g[1], g[2], g[3], ti.static(terrain.origin[0]), ti.static(terrain.origin[1]),
-                                  ti.static(terrain.dx), g[4], g[5], terrain.depth, b.sub_points[n].xy,
-                                  b.sub_points[n].force, b.axis, b.half, 1, 1, b.sub_points[n].count[None], bb, cap,
-                                  i, j, terrain.sigma)
-        else:
-            ss.func_stress_column(g[0], g[1], g[2], g[3], ti.static(terrain.origin[0]), ti.static(terrain.origin[1]),
-                                  ti.static(terrain.dx), g[4], g[5], terrain.depth, b.xy, b.force, b.axis, b.half,
-                                  g[6], g[7], n_loads, bb, cap, i, j, terrain.sigma)
+        xy, force, count, m_along, m_across = ti.static(*group_loads(b.sub_used, b.sub_points, n, g, b.xy, b.force,
+                                                                     b.count))
+        ss.func_stress_column(g[0], g[1], g[2], g[3], ti.static(terrain.origin[0]), ti.static(terrain.origin[1]),
+                              ti.static(terrain.dx), g[4], g[5], terrain.depth, xy, force, b.axis, b.half, m_along,
+                              m_across, count[None], bb, cap, i, j, terrain.sigma)
 
 
 @ti.func
@@ -385,7 +390,7 @@ def func_terrain_update_fast(terrain: ti.template(), contact: ti.template(), n_n
     in one parallel task (func_fast_columns), and (one soil) the berms."""
     ct.func_loads_to_terrain(n_nodes, contact, cap, terrain.load_xy, terrain.load_force, terrain.load_axis,
                              terrain.load_half, terrain.load_count, terrain.stress_cap)
-    func_terrain_prepare(terrain)
+    func_terrain_prepare(terrain, False)
     func_fast_schedule(terrain, dt, False)
     func_fast_coarse_stress(terrain)
     func_fast_columns(terrain)
@@ -398,7 +403,7 @@ def kernel_fast_loads(terrain: ti.template(), contact: ti.template(), n_nodes: t
     """The fast update's first stage alone (the staged profile): schedule, loads, reach."""
     ct.func_loads_to_terrain(n_nodes, contact, cap, terrain.load_xy, terrain.load_force, terrain.load_axis,
                              terrain.load_half, terrain.load_count, terrain.stress_cap)
-    func_terrain_prepare(terrain)
+    func_terrain_prepare(terrain, False)
     func_fast_schedule(terrain, dt, False)
 
 
