@@ -318,6 +318,14 @@ class StressOptions(Strict):
                                                                    "farther than f z from every load, "
                                                                    "(1 + f^2)^(-(nu + 2) / 2) = eps, is skipped; "
                                                                    "0 disables it")
+    fast_cutoff: float = Field(1e-2, ge=0.0, lt=1.0, description="fast update only (stress.update: fast): the "
+                                                                 "cutoff eps of its depth bands, as cutoff; the "
+                                                                 "exact update, the FFT path and host loads keep "
+                                                                 "cutoff. Why looser: the accuracy contract is "
+                                                                 "relative to each field's largest value, and a "
+                                                                 "cell beyond 1e-2 of its own depth's axis stress "
+                                                                 "stays elastic (docs/performance.md, Fast soil "
+                                                                 "update)")
     update: Literal["exact", "fast"] = Field(
         "fast", description="wheel runs, direct path: how often each cell's stress and compaction are updated. "
                             "exact: every cell in the loads' reach at every terrain interval. fast: the cells in "

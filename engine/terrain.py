@@ -158,8 +158,8 @@ class FastBand:
     """One depth band of the fast update: cells [k0, k1), updated every ``period``
     intervals, summed on nodes ``c`` columns apart (c = 1: on every column).
 
-    Static: index (in Terrain.bands), k0, k1, period, c, reach (m: the cutoff's reach at
-    the band's deepest initial depth), runs (the stress tasks: Terrain.stress_groups'
+    Static: index (in Terrain.bands), k0, k1, period, c, reach (m: the reach of stress.fast_cutoff
+    at the band's deepest initial depth), runs (the stress tasks: Terrain.stress_groups'
     tuples cut to the band), the coarse nodes' levels (n_levels from z_first, h_level
     apart; level_lanes).  Fields: the load list of the interval with the largest total
     vertical load since the last update (xy, force, axis, half, count; w_max, N; cap, Pa;
@@ -444,7 +444,7 @@ class Terrain(backend.StateBlock):
                                             for k in range(nz)], dtype=np.int32))
         self.fast_decay = ti.field(float, nz)
         self.cutoff_by_k = ti.field(float, nz)
-        self.cutoff_by_k.from_numpy(np.array([ks.cutoff_factor(nu, self.stress.cutoff) for nu in self.nu_by_k],
+        self.cutoff_by_k.from_numpy(np.array([ks.cutoff_factor(nu, self.stress.fast_cutoff) for nu in self.nu_by_k],
                                              dtype=self.info.real_np))
         # the fast update's column regions, [0] this update and [1] the one before (half-open
         # i0, i1, j0, j1): where a band moved (surf_region; [1] holds the union of both) and where
@@ -478,10 +478,11 @@ class Terrain(backend.StateBlock):
         for k0, k1, period, c in fast_schedule(top, quad, list(self.nu_by_k), self.dx, float(dt),
                                                FAST_MAX_PERIOD, FAST_COARSE_DEPTHS, FAST_MAX_COARSE):
             runs = []
-            for nu, q, f, _, g0, g1, ma, mc in self.stress_groups:
+            for nu, q, _, _, g0, g1, ma, mc in self.stress_groups:
                 a, b = max(k0, g0), min(k1, g1)
-                if a < b:
-                    runs.append((nu, q, f, ks.depth_lanes(b - a), a, b, ma, mc))
+                if a < b:   # the bands' own cutoff (stress.fast_cutoff)
+                    runs.append((nu, q, ks.cutoff_factor(nu, self.stress.fast_cutoff), ks.depth_lanes(b - a), a, b,
+                                 ma, mc))
             reach = min((self.shape[0] + self.shape[1]) * self.dx,
                         max(r[2] for r in runs) * k1 * self.h0)
             bands.append(FastBand(len(bands), k0, k1, period, c, reach, runs, self.max_loads, self.shape, self.h0))

@@ -63,13 +63,16 @@ def test_fast_update_holds_the_contract_when_cornering(ti32):
 def test_one_band_every_interval_is_the_exact_update(ti32, monkeypatch):
     """With every cell in one band updated every interval on every column, the fast
     update's kernels reproduce the exact update bit for bit (the surface and depths to
-    the rounding of summing the cell heights band by band)."""
+    the rounding of summing the cell heights band by band), the bands cutting off at
+    stress.fast_cutoff where the exact update cuts off at stress.cutoff (here the exact
+    update takes the fast one's 5e-3; a band that read stress.cutoff, 1e-3, would reach
+    further and differ)."""
     monkeypatch.setattr(tt, "FAST_MAX_PERIOD", 1)
     monkeypatch.setattr(tt, "FAST_MAX_COARSE", 1)
     case = ["tire.masses_per_plane=24", "terrain.length_m=1.5", "terrain.cells_per_column=8",
             "phases.0.duration_s=0.06"]
-    exact = run_shortened("rolling_ltx.yaml", 0.06, case, "exact")
-    fast = run_shortened("rolling_ltx.yaml", 0.06, case, "fast")
+    exact = run_shortened("rolling_ltx.yaml", 0.06, case + ["stress.cutoff=5e-3"], "exact")
+    fast = run_shortened("rolling_ltx.yaml", 0.06, case + ["stress.cutoff=1e-3", "stress.fast_cutoff=5e-3"], "fast")
     for key in ("density", "sigma_z_max", "energy", "energy_plastic", "power"):
         assert np.array_equal(exact[2][key], fast[2][key]), key
     for key in ("surface_height", "cell_depth"):
