@@ -145,6 +145,9 @@ class WheelRun:
         return before they finish)."""
         self.info = backend.ensure()
         self.launch = interval_launch(launch, self.info.cfg_optimization)
+        # the interval's launch, past taichi's per-call template lookup (backend.PreparedLaunch)
+        self._launch_interval = backend.PreparedLaunch(kw.kernel_wheel_interval)
+        self._launch_terrain_interval = backend.PreparedLaunch(kw.kernel_terrain_interval)
         self.time_stages = bool(time_stages)
         self.sc = sc
         self.steps = tire_time_step(sc, source)
@@ -296,11 +299,11 @@ class WheelRun:
         terrain = (self.terrain, WHEEL_UPDATES[update], int(n_nodes), bool(cap), float(st["terrain_dt"]))
         t0 = time.perf_counter()
         if self.launch == "one":
-            kw.kernel_wheel_interval(*self.tire.substep_args(st["n_sub"], st["dt"]), *terrain, *row, *checks)
+            self._launch_interval(*self.tire.substep_args(st["n_sub"], st["dt"]), *terrain, *row, *checks)
         else:
             self.tire.step(st["n_sub"], st["dt"])
-            kw.kernel_terrain_interval(self.tire.rigid, self.contact.law, self.tire, self.contact, *terrain, *row,
-                                       *checks)
+            self._launch_terrain_interval(self.tire.rigid, self.contact.law, self.tire, self.contact, *terrain,
+                                          *row, *checks)
         self.stage_s["interval"] += time.perf_counter() - t0
         self.recorder.advance()
 

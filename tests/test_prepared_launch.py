@@ -1,0 +1,88 @@
+"""engine.backend.PreparedLaunch: a kernel launched past taichi's per-call template lookup
+gives what the plain call gives, and follows a change of its template arguments."""
+import numpy as np
+import pytest
+
+
+def test_prepared_launch_is_the_plain_call_and_follows_new_template_arguments(ti32):
+    """Scalars change every call and stay on the direct path; another field as a template
+    argument goes through the kernel's own call once (its instance), and the field the
+    earlier calls wrote is left alone.  A launch that kept the first instance would write
+    ``a`` again on the third call."""
+    import taichi as ti
+
+    from terratire.engine.backend import PreparedLaunch
+
+    @ti.kernel
+    def axpy(dst: ti.template(), src: ti.template(), scale: float, offset: ti.i32):
+        for i in dst:
+            dst[i] = dst[i] + scale * src[i] + offset
+
+    n = 16
+    src, a, b, a_plain = (ti.field(ti.f32, n) for _ in range(4))
+    src.from_numpy(np.arange(n, dtype=np.float32))
+    launch = PreparedLaunch(axpy)
+    plain_calls = []
+    kernel = launch.kernel
+    launch.kernel = lambda *args: (plain_calls.append(args[0]), kernel(*args))[1]
+
+    for scale, offset in ((1.0, 0), (0.5, 2), (-2.0, 1)):
+        launch(a, src, scale, offset)
+        axpy(a_plain, src, scale, offset)
+    assert np.array_equal(a.to_numpy(), a_plain.to_numpy())
+    assert len(plain_calls) == 1                 # the first call only: then the held instance
+
+    launch(b, src, 3.0, 1)
+    assert len(plain_calls) == 2 and plain_calls[1] is b
+    assert np.array_equal(b.to_numpy(), 3.0 * np.arange(n) + 1)
+    assert np.array_equal(a.to_numpy(), a_plain.to_numpy())     # untouched by the call on b
+    launch(b, src, 1.0, 0)
+    assert len(plain_calls) == 2
+    assert np.array_equal(b.to_numpy(), 4.0 * np.arange(n) + 1)
+
+
+def test_without_taichis_internals_it_is_the_plain_call():
+    """A callable without a taichi Kernel behind it (another taichi version) is called as is."""
+    from terratire.engine.backend import PreparedLaunch
+
+    calls = []
+    launch = PreparedLaunch(lambda *args: calls.append(args) or len(calls))
+    assert launch(1, 2.0) == 1 and launch(1, 3.0) == 2
+    assert calls == [(1, 2.0), (1, 3.0)]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("launch", ["one", "two"])
+def test_a_wheel_run_through_the_prepared_launch_is_the_plain_calls_bit_for_bit(ti32, launch):
+    """The main job shortened (one soil, fast update, one thread so that the running totals
+    add up in one order), once through WheelRun's prepared interval launch and once through
+    the plain kernel call: the same time series and soil bit for bit, in the users' one
+    launch an interval and in the two of --quick-compile."""
+    from terratire.engine import backend
+    from terratire.engine.config import load_scenario
+    from terratire.engine.drivers import apply_drivers
+    from terratire.engine.simulation import WheelRun
+    from terratire.kernels import wheel_interval as kw
+
+    backend.init("cpu", 1, "f32")
+    sc, _ = load_scenario("rolling_ltx", ["tire.masses_per_plane=24", "terrain.length_m=2.0",
+                                          "phases.0.duration_s=0.05", "phases.1.duration_s=0.15"])
+
+    def run_once(prepared: bool):
+        run = WheelRun(sc, launch=launch)
+        if not prepared:
+            run._launch_interval = kw.kernel_wheel_interval
+            run._launch_terrain_interval = kw.kernel_terrain_interval
+        run.place(sc.phases[0].drivers)
+        for ph in sc.phases:
+            apply_drivers(run.tire, ph.drivers)
+            for _ in range(int(round(ph.duration_s / run.steps["terrain_dt"]))):
+                run.interval(0, ph.drivers)
+        return run.recorder.table().copy(), run.fields()
+
+    table_a, fields_a = run_once(True)
+    table_b, fields_b = run_once(False)
+    assert table_a.shape[0] == 100 and np.abs(table_a).max() > 0.0
+    assert np.array_equal(table_a, table_b)
+    for key, value in fields_a.items():
+        assert np.array_equal(fields_b[key], value), key
