@@ -354,48 +354,57 @@ def func_stress_column(
 
 
 @ti.func
-def func_stress_coarse(
+def func_coarse_nodes(region, c: ti.template()):
+    """The coarse nodes (ic0, ic1, jc0, jc1; half-open; node (ic, jc) sits on column (c ic,
+    c jc)) around the fine columns of ``region`` (i0, i1, j0, j1), one beyond it on each
+    side: the nodes func_interpolate reads there.  None for an empty region."""
+    out = ti.Vector([0, 0, 0, 0])
+    if region[1] > region[0] and region[3] > region[2]:
+        out = ti.Vector([region[0] // c, (region[1] + c - 1) // c + 1, region[2] // c, (region[3] + c - 1) // c + 1])
+    return out
+
+
+@ti.func
+def func_stress_coarse_node(
     # Model:
     nu: float, q: ti.template(), cutoff_f: float, lanes: ti.template(),
     # Grid (coarse: a node every ``c`` columns, static; node (ic, jc) sits on column (c ic, c jc)),
     # its levels: n_levels depths from z_first, h apart (static):
     origin_x: float, origin_y: float, spacing: float, c: ti.template(), z_first: ti.template(), h: ti.template(),
     n_levels: ti.template(),
-    # Loads in (point loads: the coarse layers lie deeper than any footprint needs):
-    load_xy_in: ti.template(), load_force_in: ti.template(), count_in: ti.template(), bbox_in: ti.template(),
-    cap_in: ti.template(), region_in: ti.template(),
+    # Loads in (point loads: the coarse layers lie deeper than any footprint needs), their
+    # count, box and cap, read once by the caller:
+    load_xy_in: ti.template(), load_force_in: ti.template(), n_loads, bb, cap,
+    # The node:
+    ic, jc,
     # Out: (nodes x, nodes y, levels): sigma z^2 (N: it varies slowly with depth)
     coarse_out: ti.template(),
 ):
     """func_stress_grid's sums on a coarser lattice of columns and at fixed depths, for
-    interpolation (func_interpolate): the nodes around the fine columns of
-    ``region_in[None]``, one beyond it on each side.  Fixed depths because the cells' own
-    depths differ from column to column by the compaction above them (under a rut by a
-    good part of a cell), which a lattice of columns cannot follow.  The cutoff skips a
-    node only beyond the reach of its deepest level plus the node spacing, so that every
-    fine cell within its own reach interpolates from nodes that were summed."""
-    bb = bbox_in[None]
-    cap = cap_in[None]
-    n_loads = count_in[None]
-    u = region_in[None]
+    interpolation (func_interpolate), at node (ic, jc) of func_coarse_nodes' range, for a
+    caller's loop over nodes (kernels.terrain_update.func_fast_coarse_stress).  Fixed
+    depths because the cells' own depths differ from column to column by the compaction
+    above them (under a rut by a good part of a cell), which a lattice of columns cannot
+    follow.  The cutoff skips a node only beyond the reach of its deepest level plus the
+    node spacing, so that every fine cell within its own reach interpolates from nodes
+    that were summed."""
     margin = 1.5 * c * spacing
-    for ic, jc in ti.ndrange((u[0] // c, (u[1] + c - 1) // c + 1), (u[2] // c, (u[3] + c - 1) // c + 1)):
-        x = origin_x + (c * ic + 0.5) * spacing
-        y = origin_y + (c * jc + 0.5) * spacing
-        ox = ti.max(0.0, ti.max(bb[0] - x, x - bb[1]))
-        oy = ti.max(0.0, ti.max(bb[2] - y, y - bb[3]))
-        off = ti.sqrt(ox * ox + oy * oy)
-        for blk in ti.static(range((n_levels + lanes - 1) // lanes)):
-            m0 = ti.static(blk * lanes)
-            z = ti.Vector([z_first + h * min(m0 + lane, n_levels - 1) for lane in ti.static(range(lanes))])
-            s = z * 0.0
-            if n_loads > 0 and off <= cutoff_f * z.max() + margin:
-                s = func_sum_loads(x, y, z, nu, q, load_xy_in, load_force_in, n_loads)
-                if cap > 0.0:
-                    s = ti.min(s, cap)
-            for lane in ti.static(range(lanes)):
-                if ti.static(m0 + lane < n_levels):
-                    coarse_out[ic, jc, m0 + lane] = s[lane] * z[lane] * z[lane]
+    x = origin_x + (c * ic + 0.5) * spacing
+    y = origin_y + (c * jc + 0.5) * spacing
+    ox = ti.max(0.0, ti.max(bb[0] - x, x - bb[1]))
+    oy = ti.max(0.0, ti.max(bb[2] - y, y - bb[3]))
+    off = ti.sqrt(ox * ox + oy * oy)
+    for blk in ti.static(range((n_levels + lanes - 1) // lanes)):
+        m0 = ti.static(blk * lanes)
+        z = ti.Vector([z_first + h * min(m0 + lane, n_levels - 1) for lane in ti.static(range(lanes))])
+        s = z * 0.0
+        if n_loads > 0 and off <= cutoff_f * z.max() + margin:
+            s = func_sum_loads(x, y, z, nu, q, load_xy_in, load_force_in, n_loads)
+            if cap > 0.0:
+                s = ti.min(s, cap)
+        for lane in ti.static(range(lanes)):
+            if ti.static(m0 + lane < n_levels):
+                coarse_out[ic, jc, m0 + lane] = s[lane] * z[lane] * z[lane]
 
 
 @ti.func

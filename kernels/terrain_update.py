@@ -330,22 +330,52 @@ def func_band_compact_column(terrain: ti.template(), b: ti.template(), i, j):
         terrain.energy_plastic, terrain.band_height, terrain.power, terrain.depth, terrain.totals, b.power, i, j)
 
 
+def has_coarse_bands(bands) -> bool:
+    """Whether any fast-update band sums on coarse nodes (engine.terrain.FastBand.c > 1)."""
+    return any(b.c > 1 for b in bands)
+
+
 @ti.func
 def func_fast_coarse_stress(terrain: ti.template()):
-    """The due coarse bands' stress on their nodes (one task per band; before the columns
-    that interpolate it)."""
-    for b in ti.static(terrain.bands):
-        if ti.static(b.c > 1):
-            for g in ti.static(b.runs):
-                ss.func_stress_coarse(g[0], g[1], g[2], ti.static(b.level_lanes), ti.static(terrain.origin[0]),
-                                      ti.static(terrain.origin[1]), ti.static(terrain.dx), b.c, b.z_first, b.h_level,
-                                      b.n_levels, b.xy, b.force, b.count, b.bbox, b.cap, b.sregion, b.coarse)
+    """The due coarse bands' stress on their nodes (kernels.subsoil_stress.func_coarse_nodes
+    around each band's stress region, empty when the band is not due), every coarse band's
+    nodes in ONE parallel task, before the columns that interpolate them.
+
+    Why one task for all of them: a parallel task costs a wake-up of the thread pool even
+    when it has nothing to do (taichi 1.7.4 wakes its workers for an empty range too; about
+    20 us on one thread and 20-40 us on two on the 2-core VM), and a coarse band is due one
+    interval in 8 or 16: a task per band was that cost every interval for each."""
+    if ti.static(has_coarse_bands(terrain.bands)):
+        n_all = 0
+        for b in ti.static(terrain.bands):
+            if ti.static(b.c > 1):
+                r = ss.func_coarse_nodes(b.sregion[None], b.c)
+                n_all += (r[1] - r[0]) * (r[3] - r[2])
+        for t in range(n_all):
+            first = 0                   # the first node index of the band below
+            for b in ti.static(terrain.bands):
+                if ti.static(b.c > 1):
+                    r = ss.func_coarse_nodes(b.sregion[None], b.c)
+                    nj = r[3] - r[2]
+                    n_b = (r[1] - r[0]) * nj
+                    if first <= t < first + n_b:
+                        m = t - first
+                        ic, jc = r[0] + m // nj, r[2] + m % nj
+                        bb = b.bbox[None]
+                        cap = b.cap[None]
+                        n_loads = b.count[None]
+                        for g in ti.static(b.runs):
+                            ss.func_stress_coarse_node(g[0], g[1], g[2], ti.static(b.level_lanes),
+                                                       ti.static(terrain.origin[0]), ti.static(terrain.origin[1]),
+                                                       ti.static(terrain.dx), b.c, b.z_first, b.h_level,
+                                                       b.n_levels, b.xy, b.force, n_loads, bb, cap, ic, jc, b.coarse)
+                    first += n_b
 
 
 @ti.func
 def func_fast_columns(terrain: ti.template()):
     """The due bands' stress and compaction and the surface, column by column, in ONE
-    parallel task (the fused fast update; with the coarse bands' nodes and the berms, four
+    parallel task (the fused fast update; with the coarse bands' nodes and the berms, three
     parallel tasks per interval instead of 17).
 
     Why one task: on the 2-core development machine every top-level parallel loop costs
