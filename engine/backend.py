@@ -258,38 +258,47 @@ class PreparedLaunch:
     (``extract_arg``: weak references for data-oriented blocks, the value for static
     Python values) and looks the key up, before it sets the arguments and launches. For
     the 28 arguments of a wheel interval (kernels.wheel_interval) that is about 30 us of
-    Python on the 2-core VM, 3-5 % of the main job's interval, every interval, for a key
-    that only its template arguments decide (its scalar arguments map to a placeholder).
+    Python on the 2-core VM (measured alone), every interval, for a key that only its
+    template arguments decide (its scalar arguments map to a placeholder).
     So the key is looked up once per set of template arguments, held here by identity
     (strong references: an id cannot be reused while they live), and the compiled
     instance is launched directly (``Kernel.launch_kernel``) while the same objects come
     back; any other set goes through the kernel's own call, which compiles it if needed.
 
     Relies on taichi 1.7.4's ``Kernel`` internals (the pinned version: pyproject.toml);
-    where they are missing it is the plain call.  ``tests/test_prepared_launch.py`` holds
+    where they are missing, or the kernel takes an argument other than a template or a
+    scalar (an ndarray's dtype and shape would be part of the key too), it is the plain
+    call.  The instance is held with the kernel's table of instances and dropped when
+    taichi replaces that table (``Kernel.reset``, a new ``ti.init``).  Autodiff tapes and
+    forward mode would not see these launches (the engine uses neither).  ``tests/test_prepared_launch.py`` holds
     it to the plain call bit for bit, and to a switch of template arguments."""
 
     def __init__(self, kernel):
+        import taichi as ti
         from taichi.types import template
 
         self.kernel = kernel
         primal = getattr(kernel, "_primal", None)
         usable = primal is not None and all(hasattr(primal, name) for name in
                                             ("arguments", "ensure_compiled", "compiled_kernels", "launch_kernel"))
+        # scalars (ti.i32, float, ...) map to a placeholder in taichi's key; anything else may not
+        usable = usable and all(isinstance(a.annotation, (template, type(ti.i32))) or a.annotation in (int, float)
+                                for a in primal.arguments)
         self._primal = primal if usable else None
         self._templates = tuple(i for i, a in enumerate(primal.arguments) if isinstance(a.annotation, template)) \
             if usable else ()
-        self._held: Optional[tuple] = None           # (template arguments, compiled instance)
+        self._held: Optional[tuple] = None     # (template arguments, instance table, compiled instance)
 
     def __call__(self, *args):
         primal = self._primal
         if primal is None:
             return self.kernel(*args)
         held = self._held
-        if held is not None and len(args) == len(primal.arguments) and \
+        if held is not None and held[1] is primal.compiled_kernels and len(args) == len(primal.arguments) and \
                 all(args[i] is t for i, t in zip(self._templates, held[0])):
-            return primal.launch_kernel(held[1], *args)
+            return primal.launch_kernel(held[2], *args)
         result = self.kernel(*args)                  # compiles or loads it, and launches
         key = primal.ensure_compiled(*args)          # now a lookup
-        self._held = (tuple(args[i] for i in self._templates), primal.compiled_kernels[key])
+        table = primal.compiled_kernels
+        self._held = (tuple(args[i] for i in self._templates), table, table[key])
         return result

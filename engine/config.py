@@ -317,7 +317,9 @@ class StressOptions(Strict):
     cutoff: float = Field(1e-3, ge=0.0, lt=1.0, description="influence cutoff eps (-): a cell "
                                                                    "farther than f z from every load, "
                                                                    "(1 + f^2)^(-(nu + 2) / 2) = eps, is skipped; "
-                                                                   "0 disables it")
+                                                                   "0 disables it. The exact update, the FFT "
+                                                                   "path and host loads; the fast update's bands "
+                                                                   "take fast_cutoff")
     fast_cutoff: float = Field(1e-2, ge=0.0, lt=1.0, description="fast update only (stress.update: fast): the "
                                                                  "cutoff eps of its depth bands, as cutoff; the "
                                                                  "exact update, the FFT path and host loads keep "

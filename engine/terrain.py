@@ -308,8 +308,9 @@ class Terrain(backend.StateBlock):
             else:
                 self.nu_groups.append((k, k + 1, float(nu)))
 
-        # how far (m) a load's stress reaches sideways at the deepest cell: the columns the
-        # stress and compaction kernels visit
+        # how far (m) a load's stress reaches sideways at the deepest cell under stress.cutoff:
+        # the columns the exact update's stress and compaction visit (the fast update's bands
+        # reach by stress.fast_cutoff: FastBand.reach)
         self.reach = min((nx + ny) * self.dx,            # the whole grid (cutoff off)
                          max(ks.cutoff_factor(nu, stress.cutoff) for _, _, nu in self.nu_groups) * self.depth_total)
         # the direct-summation task of each run of cells with one nu and one footprint
@@ -480,7 +481,7 @@ class Terrain(backend.StateBlock):
             runs = []
             for nu, q, _, _, g0, g1, ma, mc in self.stress_groups:
                 a, b = max(k0, g0), min(k1, g1)
-                if a < b:   # the bands' own cutoff (stress.fast_cutoff)
+                if a < b:   # with the bands' own cutoff factor (stress.fast_cutoff)
                     runs.append((nu, q, ks.cutoff_factor(nu, self.stress.fast_cutoff), ks.depth_lanes(b - a), a, b,
                                  ma, mc))
             reach = min((self.shape[0] + self.shape[1]) * self.dx,

@@ -274,7 +274,7 @@ def func_compact_band_column(
     l_y_in: ti.template(), n_vcl_in: ti.template(), lambda_in: ti.template(), kappa_in: ti.template(),
     kappa2_in: ti.template(), p_per_sigma_in: ti.template(),
     # The band (static): its cells [k_begin, k_end), its index, its coarse node spacing c (1: none)
-    # and the coarse nodes' levels (kernels.subsoil_stress.func_stress_coarse):
+    # and the coarse nodes' levels (kernels.subsoil_stress.func_stress_coarse_node):
     k_begin: ti.template(), k_end: ti.template(), band: ti.template(), c: ti.template(), z_first: ti.template(),
     h_level: ti.template(), n_levels: ti.template(),
     # Grid:

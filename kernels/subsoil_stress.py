@@ -410,7 +410,7 @@ def func_stress_coarse_node(
 @ti.func
 def func_interpolate(i, j, depth, c: ti.template(), z_first: ti.template(), h: ti.template(),
                      n_levels: ti.template(), coarse_in: ti.template()):
-    """sigma at column (i, j) and ``depth`` from the nodes of func_stress_coarse: bilinear
+    """sigma at column (i, j) and ``depth`` from the nodes of func_stress_coarse_node: bilinear
     across the columns, linear in depth between levels (clamped to them), of sigma z^2."""
     ic = i // c
     jc = j // c

@@ -279,8 +279,8 @@ def func_flow_box(terrain: ti.template(), n_loads):
 @ti.func
 def func_fast_stress(terrain: ti.template()):
     """Each due band's stress: direct sums on its own columns (c = 1), one task per band, or
-    on its coarse nodes (the staged profile; the users' launch fuses it with the compaction,
-    func_fast_columns)."""
+    on its coarse nodes, one task for every coarse band (the staged profile; the users'
+    launch fuses it with the compaction, func_fast_columns)."""
     for b in ti.static(terrain.bands):
         if ti.static(b.c == 1):
             u = b.sregion[None]
@@ -342,8 +342,8 @@ def func_fast_coarse_stress(terrain: ti.template()):
     nodes in ONE parallel task, before the columns that interpolate them.
 
     Why one task for all of them: a parallel task costs a wake-up of the thread pool even
-    when it has nothing to do (taichi 1.7.4 wakes its workers for an empty range too; about
-    20 us on one thread and 20-40 us on two on the 2-core VM), and a coarse band is due one
+    when it has nothing to do (taichi 1.7.4 wakes its workers for an empty range too; 20-50
+    us on the 2-core VM, depending on its spell), and a coarse band is due one
     interval in 8 or 16: a task per band was that cost every interval for each."""
     if ti.static(has_coarse_bands(terrain.bands)):
         n_all = 0
@@ -352,7 +352,7 @@ def func_fast_coarse_stress(terrain: ti.template()):
                 r = ss.func_coarse_nodes(b.sregion[None], b.c)
                 n_all += (r[1] - r[0]) * (r[3] - r[2])
         for t in range(n_all):
-            first = 0                   # the first node index of the band below
+            first = 0                   # the flattened index of the current band's first node
             for b in ti.static(terrain.bands):
                 if ti.static(b.c > 1):
                     r = ss.func_coarse_nodes(b.sregion[None], b.c)

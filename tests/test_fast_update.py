@@ -40,6 +40,33 @@ def test_schedule_of_the_main_job():
     assert sum(k1 - k0 for k0, k1, _, _ in bands) == 20
 
 
+def test_the_bands_cut_off_at_fast_cutoff_and_the_exact_update_at_cutoff(ti32):
+    """Every reach of the fast update (its bands' direct sums and coarse nodes, their
+    reach, the interpolated cells' cutoff_by_k) is stress.fast_cutoff's, every reach of the
+    exact update stress.cutoff's; the factor f from (1 + f^2)^(-(nu + 2) / 2) = eps written
+    out here.  (The one-band test below holds the direct sums to it through the kernels;
+    a coarse band's cutoff would only bring the fast update closer to exact, which the
+    contract tests cannot see.)"""
+    from terratire.engine.config import load_scenario
+    from terratire.engine.terrain import Terrain
+
+    def factor(nu, eps):
+        return np.sqrt(eps ** (-2.0 / (nu + 2.0)) - 1.0)
+
+    sc, _ = load_scenario("rolling_ltx", ["stress.cutoff=2e-3", "stress.fast_cutoff=3e-2"])
+    t = Terrain(sc.terrain, sc.soil, sc.stress, max_loads=64, expected_loads=64)
+    assert t.update_mode == "fast" and any(b.c > 1 for b in t.bands)
+    for g in t.stress_groups:
+        assert g[2] == pytest.approx(factor(g[0], 2e-3), rel=1e-12)
+    assert t.reach == pytest.approx(max(factor(g[0], 2e-3) for g in t.stress_groups) * t.depth_total, rel=1e-12)
+    grid = (t.shape[0] + t.shape[1]) * t.dx
+    for b in t.bands:
+        for r in b.runs:
+            assert r[2] == pytest.approx(factor(r[0], 3e-2), rel=1e-12)
+        assert b.reach == pytest.approx(min(grid, max(factor(r[0], 3e-2) for r in b.runs) * b.k1 * t.h0), rel=1e-12)
+    np.testing.assert_allclose(t.cutoff_by_k.to_numpy(), factor(t.nu_by_k, 3e-2), rtol=1e-6)
+
+
 @pytest.mark.slow
 def test_fast_update_holds_the_contract_on_the_reference_case(ti32):
     exact = run_shortened("rolling_ltx.yaml", 1.0, ["tire.masses_per_plane=48"], "exact")

@@ -110,3 +110,67 @@ def test_a_wheel_run_on_a_reused_terrain_and_tire_is_a_new_runs_bit_for_bit(ti32
     for key, value in fields_a.items():
         assert np.array_equal(fields_b[key], value), key
     assert_same_state(state_a, state_b)
+
+
+@pytest.mark.slow
+def test_the_coarse_bands_nodes_are_the_point_load_sums_over_their_region(ti32):
+    """After a flush (every band due at once: both coarse bands of the main job's layout
+    share the one node task, kernels.terrain_update.func_fast_coarse_stress), each coarse
+    band's nodes around its stress region hold sigma z^2 of its held point loads, written
+    out in float64 NumPy (Froehlich with the horizontal terms of func_sum_loads, the cap),
+    zero beyond the reach of their deepest level plus the node margin (on this short grid
+    the regions reach its ends, so every node is summed)."""
+    import math
+
+    from terratire.engine import backend
+    from terratire.engine.config import load_scenario
+    from terratire.engine.drivers import apply_drivers
+    from terratire.engine.simulation import WheelRun
+
+    backend.init("cpu", 1, "f32")
+    sc, _ = load_scenario("rolling_ltx", ["tire.masses_per_plane=24", "terrain.length_m=2.0",
+                                          "phases.0.duration_s=0.05", "phases.1.duration_s=0.15"])
+    run = WheelRun(sc)
+    run.place(sc.phases[0].drivers)
+    for ph in sc.phases:
+        apply_drivers(run.tire, ph.drivers)
+        for _ in range(int(round(ph.duration_s / run.steps["terrain_dt"]))):
+            run.interval(0, ph.drivers)
+    t = run.terrain
+    t.flush()
+    coarse = [b for b in t.bands if b.c > 1]
+    assert len(coarse) >= 2
+    ox, oy = t.origin
+    for b in coarse:
+        u = b.sregion[None]
+        assert u[1] > u[0] and u[3] > u[2], "the flush updates every band"
+        n = b.count[None]
+        xy = b.xy.to_numpy()[:n].astype(np.float64)
+        f = b.force.to_numpy()[:n].astype(np.float64)
+        bb = np.array(b.bbox[None], dtype=np.float64)
+        cap = float(b.cap[None])
+        nu, _, cut = b.runs[-1][:3]            # a coarse band's cells share one nu (its last run writes)
+        z = b.z_first + b.h_level * np.arange(b.n_levels)
+        ic = np.arange(u[0] // b.c, (u[1] + b.c - 1) // b.c + 1)
+        jc = np.arange(u[2] // b.c, (u[3] + b.c - 1) // b.c + 1)
+        x = ox + (b.c * ic + 0.5) * t.dx
+        y = oy + (b.c * jc + 0.5) * t.dx
+        dx = x[:, None, None, None] - xy[None, None, None, :, 0]
+        dy = y[None, :, None, None] - xy[None, None, None, :, 1]
+        zz = z[None, None, :, None]
+        r2 = dx * dx + dy * dy + zz * zz
+        p = (zz * zz / r2) ** (0.5 * nu) / r2
+        s = (-nu / (2 * math.pi)) * (p * f[:, 2]).sum(-1) + \
+            (nu * (nu - 2.0) / (2 * math.pi)) * (p * (f[:, 0] * dx + f[:, 1] * dy)).sum(-1) / z
+        if cap > 0.0:
+            s = np.minimum(s, cap)
+        off = np.hypot(np.maximum(0.0, np.maximum(bb[0] - x, x - bb[1]))[:, None],
+                       np.maximum(0.0, np.maximum(bb[2] - y, y - bb[3]))[None, :])
+        near = off <= cut * z[0] + 1.5 * b.c * t.dx          # every lane block summed
+        far = off > cut * z[-1] + 1.5 * b.c * t.dx           # no lane block summed
+        got = b.coarse.to_numpy()[ic[0]:ic[-1] + 1, jc[0]:jc[-1] + 1, :].astype(np.float64)
+        want = s * z * z
+        assert near.sum() > 10
+        scale = np.abs(want[near]).max()
+        np.testing.assert_allclose(got[near], want[near], rtol=0.0, atol=1e-5 * scale)
+        assert np.all(got[far] == 0.0)

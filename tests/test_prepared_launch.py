@@ -14,9 +14,9 @@ def test_prepared_launch_is_the_plain_call_and_follows_new_template_arguments(ti
     from terratire.engine.backend import PreparedLaunch
 
     @ti.kernel
-    def axpy(dst: ti.template(), src: ti.template(), scale: float, offset: ti.i32):
+    def axpy(dst: ti.template(), src: ti.template(), scale: float, offset: ti.i32, negate: ti.template()):
         for i in dst:
-            dst[i] = dst[i] + scale * src[i] + offset
+            dst[i] = dst[i] + (-1.0 if ti.static(negate) else 1.0) * scale * src[i] + offset
 
     n = 16
     src, a, b, a_plain = (ti.field(ti.f32, n) for _ in range(4))
@@ -27,18 +27,43 @@ def test_prepared_launch_is_the_plain_call_and_follows_new_template_arguments(ti
     launch.kernel = lambda *args: (plain_calls.append(args[0]), kernel(*args))[1]
 
     for scale, offset in ((1.0, 0), (0.5, 2), (-2.0, 1)):
-        launch(a, src, scale, offset)
-        axpy(a_plain, src, scale, offset)
+        launch(a, src, scale, offset, False)
+        axpy(a_plain, src, scale, offset, False)
     assert np.array_equal(a.to_numpy(), a_plain.to_numpy())
     assert len(plain_calls) == 1                 # the first call only: then the held instance
 
-    launch(b, src, 3.0, 1)
+    launch(b, src, 3.0, 1, False)
     assert len(plain_calls) == 2 and plain_calls[1] is b
     assert np.array_equal(b.to_numpy(), 3.0 * np.arange(n) + 1)
     assert np.array_equal(a.to_numpy(), a_plain.to_numpy())     # untouched by the call on b
-    launch(b, src, 1.0, 0)
+    launch(b, src, 1.0, 0, False)
     assert len(plain_calls) == 2
     assert np.array_equal(b.to_numpy(), 4.0 * np.arange(n) + 1)
+    # a static Python value as a template argument (WheelRun's update and cap) is an instance too
+    launch(b, src, 1.0, 0, True)
+    assert len(plain_calls) == 3
+    assert np.array_equal(b.to_numpy(), 3.0 * np.arange(n) + 1)
+    launch(b, src, 1.0, 0, True)
+    assert len(plain_calls) == 3
+    assert np.array_equal(b.to_numpy(), 2.0 * np.arange(n) + 1)
+
+
+def test_a_kernel_with_an_ndarray_argument_takes_the_plain_call(ti32):
+    """An ndarray's dtype and shape are part of taichi's key: such a kernel is not prepared."""
+    import taichi as ti
+
+    from terratire.engine.backend import PreparedLaunch
+
+    @ti.kernel
+    def fill(arr: ti.types.ndarray(), v: float):
+        for i in arr:
+            arr[i] = v
+
+    launch = PreparedLaunch(fill)
+    assert launch._primal is None
+    arr = ti.ndarray(ti.f32, 4)
+    launch(arr, 2.0)
+    assert np.array_equal(arr.to_numpy(), np.full(4, 2.0))
 
 
 def test_without_taichis_internals_it_is_the_plain_call():

@@ -282,7 +282,7 @@ def test_a_diverged_run_fails_with_one_line(repo, tmp_path, capsys, monkeypatch)
 
 @pytest.mark.slow
 def test_fast_preset_keeps_the_contact_and_the_soil_totals(repo, tmp_path):
-    """rolling_ltx_fast.yaml coarsens only the soil update (10 cells, 10 ms, cutoff 1e-2):
+    """rolling_ltx_fast.yaml coarsens only the soil update (10 cells, 10 ms):
     the contact results are the reference ones, the soil energy and the largest density
     increase stay within 10 % of the reference grid's."""
     runs = {}
