@@ -270,8 +270,9 @@ class PreparedLaunch:
     scalar (an ndarray's dtype and shape would be part of the key too), it is the plain
     call.  The instance is held with the kernel's table of instances and dropped when
     taichi replaces that table (``Kernel.reset``, a new ``ti.init``).  Autodiff tapes and
-    forward mode would not see these launches (the engine uses neither).  ``tests/test_prepared_launch.py`` holds
-    it to the plain call bit for bit, and to a switch of template arguments."""
+    forward mode would not see these launches (the engine uses neither).
+    ``tests/test_prepared_launch.py`` holds it to the plain call bit for bit, and to a
+    switch of template arguments."""
 
     def __init__(self, kernel):
         import taichi as ti

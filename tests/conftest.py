@@ -90,3 +90,35 @@ def assert_same_state():
 @pytest.fixture(scope="session")
 def repo():
     return REPO
+
+
+# the main job shortened: 24 masses a plane, a 2 m grid, 0.05 s of settling, 0.15 s of
+# rolling (one soil, the fast update with its coarse bands)
+SHORT_MAIN_JOB = ["tire.masses_per_plane=24", "terrain.length_m=2.0", "phases.0.duration_s=0.05",
+                  "phases.1.duration_s=0.15"]
+
+
+@pytest.fixture
+def run_short_main_job():
+    """``run_short_main_job(before=None, **wheel_run_options)``: a new WheelRun of the
+    shortened main job (SHORT_MAIN_JOB, one scenario object for every call of the test),
+    placed and run interval by interval through its phases on the current backend;
+    ``before(run)``, if given, is called on the new run before it is placed (to swap a part
+    for a comparison).  Returns the run."""
+    from terratire.engine.config import load_scenario
+    from terratire.engine.drivers import apply_drivers
+    from terratire.engine.simulation import WheelRun
+
+    sc, _ = load_scenario("rolling_ltx", SHORT_MAIN_JOB)
+
+    def run_it(before=None, **wheel_run_options):
+        run = WheelRun(sc, **wheel_run_options)
+        if before is not None:
+            before(run)
+        run.place(sc.phases[0].drivers)
+        for ph in sc.phases:
+            apply_drivers(run.tire, ph.drivers)
+            for _ in range(int(round(ph.duration_s / run.steps["terrain_dt"]))):
+                run.interval(0, ph.drivers)
+        return run
+    return run_it

@@ -71,7 +71,8 @@ def test_fused_columns_equal_the_bands_launched_apart(ti32):
 
 
 @pytest.mark.slow
-def test_a_wheel_run_on_a_reused_terrain_and_tire_is_a_new_runs_bit_for_bit(ti32, assert_same_state):
+def test_a_wheel_run_on_a_reused_terrain_and_tire_is_a_new_runs_bit_for_bit(ti32, assert_same_state,
+                                                                            run_short_main_job):
     """A WheelRun built after an earlier one of the same scenario was dropped takes its
     Terrain and Tire (engine.backend.taken_or_new) with the fast update's bands, the one-soil
     flow and the berms as the earlier run left them; renewed, they give the earlier run's
@@ -81,21 +82,11 @@ def test_a_wheel_run_on_a_reused_terrain_and_tire_is_a_new_runs_bit_for_bit(ti32
 
     from terratire.engine import backend
     from terratire.engine.checkpoint import state_fields
-    from terratire.engine.config import load_scenario
-    from terratire.engine.drivers import apply_drivers
-    from terratire.engine.simulation import WheelRun
 
     backend.init("cpu", 1, "f32")
-    sc, _ = load_scenario("rolling_ltx", ["tire.masses_per_plane=24", "terrain.length_m=2.0",
-                                          "phases.0.duration_s=0.05", "phases.1.duration_s=0.15"])
 
     def run_once():
-        run = WheelRun(sc)
-        run.place(sc.phases[0].drivers)
-        for ph in sc.phases:
-            apply_drivers(run.tire, ph.drivers)
-            for _ in range(int(round(ph.duration_s / run.steps["terrain_dt"]))):
-                run.interval(0, ph.drivers)
+        run = run_short_main_job()
         fields = run.fields()
         ids = (id(run.terrain), id(run.tire))
         state = {name: f.to_numpy() for name, f in state_fields([("terrain", run.terrain), ("tire", run.tire),
@@ -113,7 +104,7 @@ def test_a_wheel_run_on_a_reused_terrain_and_tire_is_a_new_runs_bit_for_bit(ti32
 
 
 @pytest.mark.slow
-def test_the_coarse_bands_nodes_are_the_point_load_sums_over_their_region(ti32):
+def test_the_coarse_bands_nodes_are_the_point_load_sums_over_their_region(ti32, run_short_main_job):
     """After a flush (every band due at once: both coarse bands of the main job's layout
     share the one node task, kernels.terrain_update.func_fast_coarse_stress), each coarse
     band's nodes around its stress region hold sigma z^2 of its held point loads, written
@@ -123,20 +114,9 @@ def test_the_coarse_bands_nodes_are_the_point_load_sums_over_their_region(ti32):
     import math
 
     from terratire.engine import backend
-    from terratire.engine.config import load_scenario
-    from terratire.engine.drivers import apply_drivers
-    from terratire.engine.simulation import WheelRun
 
     backend.init("cpu", 1, "f32")
-    sc, _ = load_scenario("rolling_ltx", ["tire.masses_per_plane=24", "terrain.length_m=2.0",
-                                          "phases.0.duration_s=0.05", "phases.1.duration_s=0.15"])
-    run = WheelRun(sc)
-    run.place(sc.phases[0].drivers)
-    for ph in sc.phases:
-        apply_drivers(run.tire, ph.drivers)
-        for _ in range(int(round(ph.duration_s / run.steps["terrain_dt"]))):
-            run.interval(0, ph.drivers)
-    t = run.terrain
+    t = run_short_main_job().terrain
     t.flush()
     coarse = [b for b in t.bands if b.c > 1]
     assert len(coarse) >= 2

@@ -78,31 +78,22 @@ def test_without_taichis_internals_it_is_the_plain_call():
 
 @pytest.mark.slow
 @pytest.mark.parametrize("launch", ["one", "two"])
-def test_a_wheel_run_through_the_prepared_launch_is_the_plain_calls_bit_for_bit(ti32, launch):
+def test_a_wheel_run_through_the_prepared_launch_is_the_plain_calls_bit_for_bit(ti32, launch, run_short_main_job):
     """The main job shortened (one soil, fast update, one thread so that the running totals
     add up in one order), once through WheelRun's prepared interval launch and once through
     the plain kernel call: the same time series and soil bit for bit, in the users' one
     launch an interval and in the two of --quick-compile."""
     from terratire.engine import backend
-    from terratire.engine.config import load_scenario
-    from terratire.engine.drivers import apply_drivers
-    from terratire.engine.simulation import WheelRun
     from terratire.kernels import wheel_interval as kw
 
     backend.init("cpu", 1, "f32")
-    sc, _ = load_scenario("rolling_ltx", ["tire.masses_per_plane=24", "terrain.length_m=2.0",
-                                          "phases.0.duration_s=0.05", "phases.1.duration_s=0.15"])
+
+    def plain(run):
+        run._launch_interval = kw.kernel_wheel_interval
+        run._launch_terrain_interval = kw.kernel_terrain_interval
 
     def run_once(prepared: bool):
-        run = WheelRun(sc, launch=launch)
-        if not prepared:
-            run._launch_interval = kw.kernel_wheel_interval
-            run._launch_terrain_interval = kw.kernel_terrain_interval
-        run.place(sc.phases[0].drivers)
-        for ph in sc.phases:
-            apply_drivers(run.tire, ph.drivers)
-            for _ in range(int(round(ph.duration_s / run.steps["terrain_dt"]))):
-                run.interval(0, ph.drivers)
+        run = run_short_main_job(None if prepared else plain, launch=launch)
         return run.recorder.table().copy(), run.fields()
 
     table_a, fields_a = run_once(True)

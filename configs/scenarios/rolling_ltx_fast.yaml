@@ -2,9 +2,10 @@
 # real time on a 2-core CPU: the same 20 mm columns, 0.5 m deep in 10 cells (50 mm) instead
 # of 20, updated every 10 ms (10 mm of travel at 1 m/s) instead of 2 ms (the influence
 # cutoff, 1e-2, is the reference's fast-update bands' own, stress.fast_cutoff; the cutoff
-# below holds it where the update is exact).  The tire, the contact (and its Bekker memory on the 20 mm columns)
-# and the drivers are the reference ones, so drawbar pull, torque and sinkage are the
-# reference values (the terrain is not fed back); only the soil maps are coarser.
+# below holds it where the update is exact).  The tire, the contact (and its Bekker
+# memory on the 20 mm columns) and the drivers are the reference ones, so drawbar pull,
+# torque and sinkage are the reference values (the terrain is not fed back); only the soil
+# maps are coarser.
 # README "Performance" gives the speed and how far the soil results move.
 kind: wheel
 description: LTX tire, sandy loam 11 %, 4 kN, 1 m/s, 10 % slip (fast soil update)
