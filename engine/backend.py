@@ -250,6 +250,34 @@ def sync() -> None:
     ti.sync()
 
 
+def _scalar_setter(annotation):
+    """How taichi 1.7.4's ``Kernel.launch_kernel`` sets a scalar argument of this annotation
+    (``set_arg_float``, ``set_arg_int`` or ``set_arg_uint`` of the launch context), with the
+    same type check and the same error; None for any other argument."""
+    from taichi.lang.exception import TaichiRuntimeTypeError
+    from taichi.lang.util import cook_dtype
+    from taichi.types import primitive_types
+    from taichi.types.utils import is_signed
+
+    if id(annotation) in primitive_types.real_type_ids:
+        def set_real(ctx, slot, v):
+            if not isinstance(v, (float, int, np.floating, np.integer)):
+                raise TaichiRuntimeTypeError.get(slot, annotation.to_string() if hasattr(annotation, "to_string")
+                                                 else str(annotation), type(v))
+            ctx.set_arg_float(slot, float(v))
+        return set_real
+    if id(annotation) in primitive_types.integer_type_ids:
+        signed = is_signed(cook_dtype(annotation))
+
+        def set_integer(ctx, slot, v):
+            if not isinstance(v, (int, np.integer)):
+                raise TaichiRuntimeTypeError.get(slot, annotation.to_string() if hasattr(annotation, "to_string")
+                                                 else str(annotation), type(v))
+            (ctx.set_arg_int if signed else ctx.set_arg_uint)(slot, int(v))
+        return set_integer
+    return None
+
+
 class PreparedLaunch:
     """A kernel launched again and again with the same template arguments, past Taichi's
     per-call lookup of its compiled instance.
@@ -264,6 +292,13 @@ class PreparedLaunch:
     (strong references: an id cannot be reused while they live), and the compiled
     instance is launched directly (``Kernel.launch_kernel``) while the same objects come
     back; any other set goes through the kernel's own call, which compiles it if needed.
+    Held, a kernel of templates and scalars without a return value or a print is also
+    launched past ``Kernel.launch_kernel``'s own per-argument dispatch (a closure and type
+    tests per argument, and the compiled data looked up again): its scalars go straight
+    into a new launch context, with taichi's type check (``_scalar_setter``), and the
+    compiled data is held with the instance.  On the main job's launch (13 scalars) that
+    took the no-soil interval from 0.091 to 0.074 wall/sim on one thread (1.23x, one
+    process, alternating blocks; docs/performance.md).
 
     Relies on taichi 1.7.4's ``Kernel`` internals (the pinned version: pyproject.toml);
     where they are missing, or the kernel takes an argument other than a template or a
@@ -288,7 +323,17 @@ class PreparedLaunch:
         self._primal = primal if usable else None
         self._templates = tuple(i for i, a in enumerate(primal.arguments) if isinstance(a.annotation, template)) \
             if usable else ()
-        self._held: Optional[tuple] = None     # (template arguments, instance table, compiled instance)
+        # the scalars' slots in the launch context, in taichi's order (templates take none), and
+        # how each is set: a kernel with a return value or a print keeps taichi's own launch,
+        # which syncs after it
+        simple = usable and getattr(primal, "return_type", None) is None and not getattr(primal, "has_print", True)
+        self._values = tuple(i for i, a in enumerate(primal.arguments) if not isinstance(a.annotation, template)) \
+            if simple else ()
+        setters = tuple(_scalar_setter(primal.arguments[i].annotation) for i in self._values)
+        self._direct = simple and all(s is not None for s in setters)
+        self._scalars = setters if self._direct else ()
+        # (template arguments, instance table, compiled instance, its compiled data and program or None)
+        self._held: Optional[tuple] = None
 
     def __call__(self, *args):
         primal = self._primal
@@ -297,9 +342,23 @@ class PreparedLaunch:
         held = self._held
         if held is not None and held[1] is primal.compiled_kernels and len(args) == len(primal.arguments) and \
                 all(args[i] is t for i, t in zip(self._templates, held[0])):
-            return primal.launch_kernel(held[2], *args)
+            if held[3] is None:
+                return primal.launch_kernel(held[2], *args)
+            # taichi's launch_kernel without its per-argument dispatch: the scalars straight into
+            # a new launch context, the compiled data held (both as taichi does them)
+            ctx = held[2].make_launch_context()
+            for slot, (setter, value) in enumerate(zip(self._scalars, (args[i] for i in self._values))):
+                setter(ctx, (slot,), value)
+            held[4].launch_kernel(held[3], ctx)
+            return None
         result = self.kernel(*args)                  # compiles or loads it, and launches
         key = primal.ensure_compiled(*args)          # now a lookup
         table = primal.compiled_kernels
-        self._held = (tuple(args[i] for i in self._templates), table, table[key])
+        instance = table[key]
+        data = prog = None
+        if self._direct:
+            import taichi as ti
+            prog = ti.lang.impl.get_runtime().prog
+            data = prog.compile_kernel(prog.config(), prog.get_device_caps(), instance)
+        self._held = (tuple(args[i] for i in self._templates), table, instance, data, prog)
         return result

@@ -66,6 +66,49 @@ def test_a_kernel_with_an_ndarray_argument_takes_the_plain_call(ti32):
     assert np.array_equal(arr.to_numpy(), np.full(4, 2.0))
 
 
+def test_the_direct_launch_sets_scalars_as_taichi_does(ti32):
+    """Held, the launch sets the scalars into taichi's launch context itself (no per-argument
+    dispatch): a float, an i32 from a NumPy integer and a u32 reach the kernel as taichi's
+    own call passes them, and a float where an integer is due is the error taichi raises.
+    A kernel with a return value keeps taichi's launch (it syncs and reads the result)."""
+    import taichi as ti
+    from taichi.lang.exception import TaichiRuntimeTypeError
+
+    from terratire.engine.backend import PreparedLaunch
+
+    @ti.kernel
+    def put(dst: ti.template(), a: float, b: ti.i32, c: ti.u32):
+        dst[0] = a
+        dst[1] = b
+        dst[2] = c
+
+    @ti.kernel
+    def total(src: ti.template(), scale: float) -> ti.f32:
+        s = 0.0
+        for i in src:
+            s += scale * src[i]
+        return s
+
+    dst = ti.field(ti.f32, 3)
+    launch = PreparedLaunch(put)
+    launch(dst, 0.0, 0, 0)                       # the plain call, which holds the instance
+    assert launch._held is not None and launch._held[3] is not None
+    for a, b, c in ((1.5, np.int64(-3), 7), (-2.25, 4, np.uint32(9))):
+        launch(dst, a, b, c)
+        assert dst.to_numpy().tolist() == [a, float(b), float(c)]
+    with pytest.raises(TaichiRuntimeTypeError):
+        put(dst, 1.0, 2.5, 1)
+    with pytest.raises(TaichiRuntimeTypeError):
+        launch(dst, 1.0, 2.5, 1)
+    assert dst.to_numpy().tolist() == [-2.25, 4.0, 9.0]
+
+    summed = PreparedLaunch(total)
+    assert summed._scalars == ()
+    assert summed(dst, 2.0) == pytest.approx(2.0 * (-2.25 + 4.0 + 9.0))
+    assert summed._held[3] is None
+    assert summed(dst, 1.0) == pytest.approx(-2.25 + 4.0 + 9.0)
+
+
 def test_without_taichis_internals_it_is_the_plain_call():
     """A callable without a taichi Kernel behind it (another taichi version) is called as is."""
     from terratire.engine.backend import PreparedLaunch
