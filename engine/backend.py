@@ -24,7 +24,7 @@ import gc
 import io
 import os
 import sys
-from typing import Any, Dict, List, Optional
+from typing import Any, Dict, List, Optional, Sequence
 
 import numpy as np
 
@@ -49,6 +49,8 @@ class BackendInfo:
             turns it off, and then a wheel run launches its interval as two smaller kernels
             (engine.simulation.interval_launch): the main job compiles about 5x faster, with
             the same results to rounding (docs/performance.md, Compile time).
+        pinned_cpus: the CPU each of Taichi's pool workers was bound to (:func:`pin_workers`),
+            in the workers' order; empty where they were left to the OS.
     """
 
     arch: str
@@ -58,6 +60,7 @@ class BackendInfo:
     real_np: type
     generation: int
     cfg_optimization: bool = True
+    pinned_cpus: tuple = ()
 
 
 _current: Optional[BackendInfo] = None
@@ -159,6 +162,54 @@ def cuda_available() -> bool:
 CACHE_DIR_ENV = "TERRATIRE_TI_CACHE_DIR"
 
 
+# TERRATIRE_PIN_THREADS=0 leaves taichi's CPU workers where the OS puts them (pin_workers)
+PIN_ENV = "TERRATIRE_PIN_THREADS"
+
+
+def _threads_now() -> set:
+    """The thread ids of this process (Linux: /proc/self/task), empty where unreadable."""
+    try:
+        return {int(t) for t in os.listdir("/proc/self/task")}
+    except OSError:
+        return set()
+
+
+def pin_workers(created: Sequence[int], workers: int) -> tuple:
+    """Bind taichi's CPU pool workers one to each CPU this process may run on, when they are
+    as many as those CPUs (>= 2); returns the CPUs in the workers' order, () where nothing
+    was bound.  ``created``: the threads ti.init started, in the order of their ids.
+
+    Why: taichi 1.7.4's pool wakes its workers for every parallel task, and the launching
+    thread sleeps until they are done.  Left to the scheduler, the woken workers were often
+    queued on one vCPU of the 2-vCPU development VM while the other sat idle: a parallel
+    task of 2.3 ms ran no faster on two threads than on one (1.04x), and 1.94x with the
+    workers bound; the main job ran 1.4x faster on two threads bound than on two threads
+    free (one process each, alternating; docs/performance.md, "Taichi's workers bound to
+    the CPUs").  OpenMP runtimes bind the same way (OMP_PROC_BIND).
+
+    Which threads: ti.init starts the pool's workers last (taichi 1.7.4: the ThreadPool is
+    the last thing its CPU program builds), so they are the ``workers`` newest of
+    ``created``; tests/test_backend_pinning.py holds that to the threads that run a
+    parallel kernel.  Only when the workers are as many as the CPUs allowed
+    (``os.sched_getaffinity``): then binding cannot crowd two workers onto a CPU that an
+    unbound pair would have spread over, and processes that share a machine stay apart
+    as long as each has its own CPUs (a scheduler's affinity mask, ``taskset``).  The
+    main thread is never bound (its affinity is the caller's, and every thread it starts
+    would inherit it).  ``TERRATIRE_PIN_THREADS=0`` turns this off."""
+    if os.environ.get(PIN_ENV, "1").strip() == "0" or not hasattr(os, "sched_setaffinity"):
+        return ()
+    try:
+        allowed = sorted(os.sched_getaffinity(0))
+        if workers < 2 or workers != len(allowed) or len(created) < workers:
+            return ()
+        ids = sorted(created)[-workers:]
+        for tid, cpu in zip(ids, allowed):
+            os.sched_setaffinity(tid, {cpu})
+        return tuple(allowed)
+    except OSError:                     # a thread gone, or binding refused: leave them be
+        return ()
+
+
 def init(arch: str = "cpu", threads: Optional[int] = None, precision: str = "f64",
          debug: bool = False, profile: bool = False) -> BackendInfo:
     """Start (or restart) Taichi and derive the dtypes.
@@ -207,9 +258,14 @@ def init(arch: str = "cpu", threads: Optional[int] = None, precision: str = "f64
     else:
         kwargs["arch"] = ti.cuda
         kwargs["enable_fallback"] = False
+    before = _threads_now()
     with contextlib.redirect_stdout(io.StringIO()):  # Taichi prints a banner on stdout
         ti.init(**kwargs)
     _generation += 1
+    pinned = ()
+    if resolved == "cpu":
+        pinned = pin_workers(sorted(_threads_now() - before),
+                             int(ti.lang.impl.current_cfg().cpu_max_num_threads))
     _current = BackendInfo(
         arch=resolved,
         requested_arch=arch,
@@ -218,6 +274,7 @@ def init(arch: str = "cpu", threads: Optional[int] = None, precision: str = "f64
         real_np=np.float64 if precision == "f64" else np.float32,
         generation=_generation,
         cfg_optimization=bool(ti.lang.impl.current_cfg().cfg_optimization),
+        pinned_cpus=pinned,
     )
     return _current
 

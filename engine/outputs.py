@@ -282,6 +282,7 @@ def meta_record(info, sim_time_s: float, wall_time_s: float, scenario: str, extr
         "scenario": scenario,
         "arch": info.arch,
         "threads": info.threads,
+        "pinned_cpus": list(getattr(info, "pinned_cpus", ())),  # engine.backend.pin_workers; []: left to the OS
         "precision": info.precision,
         "cfg_optimization": info.cfg_optimization,
         "sim_time_s": sim_time_s,
