@@ -162,7 +162,8 @@ def cuda_available() -> bool:
 CACHE_DIR_ENV = "TERRATIRE_TI_CACHE_DIR"
 
 
-# TERRATIRE_PIN_THREADS=0 leaves taichi's CPU workers where the OS puts them (pin_workers)
+# TERRATIRE_PIN_THREADS=0 (or false, no, off) leaves taichi's CPU workers where the OS puts them
+# (pin_workers)
 PIN_ENV = "TERRATIRE_PIN_THREADS"
 
 
@@ -182,32 +183,48 @@ def pin_workers(created: Sequence[int], workers: int) -> tuple:
     Why: taichi 1.7.4's pool wakes its workers for every parallel task, and the launching
     thread sleeps until they are done.  Left to the scheduler, the woken workers were often
     queued on one vCPU of the 2-vCPU development VM while the other sat idle: a parallel
-    task of 2.3 ms ran no faster on two threads than on one (1.04x), and 1.94x with the
-    workers bound; the main job ran 1.4x faster on two threads bound than on two threads
-    free (one process each, alternating; docs/performance.md, "Taichi's workers bound to
-    the CPUs").  OpenMP runtimes bind the same way (OMP_PROC_BIND).
+    task of 2.3 ms on one thread took 2.4 ms on two (0.96x), and 1.2 ms (1.93x) with the
+    workers bound; the main job on two threads ran 1.07-1.85x faster bound than free in
+    three pairs of processes (docs/performance.md, "Taichi's workers bound to the CPUs").
+    OpenMP runtimes bind the same way when asked to (OMP_PROC_BIND).
 
-    Which threads: ti.init starts the pool's workers last (taichi 1.7.4: the ThreadPool is
-    the last thing its CPU program builds), so they are the ``workers`` newest of
-    ``created``; tests/test_backend_pinning.py holds that to the threads that run a
+    Which threads: ti.init starts the pool's workers last and one after the other
+    (taichi 1.7.4: the ThreadPool is the last thing its CPU program builds), so they are
+    the ``workers`` newest of ``created``, with consecutive ids; where the newest ids are
+    not consecutive (ids wrapped around, or another thread started meanwhile) nothing is
+    bound.  tests/test_backend_pinning.py holds the pick to the threads that run a
     parallel kernel.  Only when the workers are as many as the CPUs allowed
     (``os.sched_getaffinity``): then binding cannot crowd two workers onto a CPU that an
     unbound pair would have spread over, and processes that share a machine stay apart
     as long as each has its own CPUs (a scheduler's affinity mask, ``taskset``).  The
     main thread is never bound (its affinity is the caller's, and every thread it starts
-    would inherit it).  ``TERRATIRE_PIN_THREADS=0`` turns this off."""
-    if os.environ.get(PIN_ENV, "1").strip() == "0" or not hasattr(os, "sched_setaffinity"):
+    would inherit it).  ``TERRATIRE_PIN_THREADS`` set to 0, false, no or off turns this off;
+    if binding one worker fails, those already bound are let go again."""
+    if os.environ.get(PIN_ENV, "1").strip().lower() in ("0", "false", "no", "off") or \
+            not hasattr(os, "sched_setaffinity"):
         return ()
     try:
         allowed = sorted(os.sched_getaffinity(0))
-        if workers < 2 or workers != len(allowed) or len(created) < workers:
-            return ()
-        ids = sorted(created)[-workers:]
+    except OSError:
+        return ()
+    if workers < 2 or workers != len(allowed) or len(created) < workers:
+        return ()
+    ids = sorted(created)[-workers:]
+    if ids[-1] - ids[0] != workers - 1:
+        return ()
+    done = []
+    try:
         for tid, cpu in zip(ids, allowed):
             os.sched_setaffinity(tid, {cpu})
-        return tuple(allowed)
-    except OSError:                     # a thread gone, or binding refused: leave them be
+            done.append(tid)
+    except OSError:                     # a thread gone, or binding refused: let them all be
+        for tid in done:
+            try:
+                os.sched_setaffinity(tid, set(allowed))
+            except OSError:
+                pass
         return ()
+    return tuple(allowed)
 
 
 def init(arch: str = "cpu", threads: Optional[int] = None, precision: str = "f64",
@@ -324,6 +341,8 @@ def _scalar_setter(annotation):
             ctx.set_arg_float(slot, float(v))
         return set_real
     if id(annotation) in primitive_types.integer_type_ids:
+        # read when the launch is prepared (for a bare ``int``, the backend's default_ip,
+        # fixed for the life of a ti.init)
         signed = is_signed(cook_dtype(annotation))
 
         def set_integer(ctx, slot, v):
@@ -333,6 +352,14 @@ def _scalar_setter(annotation):
             (ctx.set_arg_int if signed else ctx.set_arg_uint)(slot, int(v))
         return set_integer
     return None
+
+
+def _taichi_exception(e: Exception) -> Exception:
+    """An exception from taichi's C++ launch as taichi's own launch raises it
+    (``handle_exception_from_cpp``: e.g. a debug-mode bounds check's TaichiAssertionError)."""
+    from taichi.lang.exception import handle_exception_from_cpp
+
+    return handle_exception_from_cpp(e)
 
 
 class PreparedLaunch:
@@ -361,7 +388,8 @@ class PreparedLaunch:
     where they are missing, or the kernel takes an argument other than a template or a
     scalar (an ndarray's dtype and shape would be part of the key too), it is the plain
     call.  The instance is held with the kernel's table of instances and dropped when
-    taichi replaces that table (``Kernel.reset``, a new ``ti.init``).  Autodiff tapes and
+    taichi replaces that table (``Kernel.reset``, a new ``ti.init``) or drops it from the
+    table (``SNodeTree.destroy`` empties it).  Autodiff tapes and
     forward mode would not see these launches (the engine uses neither).
     ``tests/test_prepared_launch.py`` holds it to the plain call bit for bit, and to a
     switch of template arguments."""
@@ -381,15 +409,17 @@ class PreparedLaunch:
         self._templates = tuple(i for i, a in enumerate(primal.arguments) if isinstance(a.annotation, template)) \
             if usable else ()
         # the scalars' slots in the launch context, in taichi's order (templates take none), and
-        # how each is set: a kernel with a return value or a print keeps taichi's own launch,
-        # which syncs after it
-        simple = usable and getattr(primal, "return_type", None) is None and not getattr(primal, "has_print", True)
+        # how each is set: a kernel with a return value keeps taichi's own launch, which syncs
+        # and reads it (so does one with a print: taichi knows that only once it has compiled
+        # the kernel, so it is asked when the instance is held)
+        simple = usable and getattr(primal, "return_type", None) is None
         self._values = tuple(i for i, a in enumerate(primal.arguments) if not isinstance(a.annotation, template)) \
             if simple else ()
         setters = tuple(_scalar_setter(primal.arguments[i].annotation) for i in self._values)
         self._direct = simple and all(s is not None for s in setters)
         self._scalars = setters if self._direct else ()
-        # (template arguments, instance table, compiled instance, its compiled data and program or None)
+        # (template arguments, instance table, key, compiled instance, its compiled data and
+        # program, or None and None for taichi's own launch)
         self._held: Optional[tuple] = None
 
     def __call__(self, *args):
@@ -397,25 +427,30 @@ class PreparedLaunch:
         if primal is None:
             return self.kernel(*args)
         held = self._held
-        if held is not None and held[1] is primal.compiled_kernels and len(args) == len(primal.arguments) and \
-                all(args[i] is t for i, t in zip(self._templates, held[0])):
-            if held[3] is None:
-                return primal.launch_kernel(held[2], *args)
+        # the table is replaced by Kernel.reset (a new ti.init) and emptied in place when a
+        # field tree is destroyed (SNodeTree.destroy): either way the held instance is dropped
+        if held is not None and held[1] is primal.compiled_kernels and held[1].get(held[2]) is held[3] and \
+                len(args) == len(primal.arguments) and all(args[i] is t for i, t in zip(self._templates, held[0])):
+            if held[4] is None:
+                return primal.launch_kernel(held[3], *args)
             # taichi's launch_kernel without its per-argument dispatch: the scalars straight into
-            # a new launch context, the compiled data held (both as taichi does them)
-            ctx = held[2].make_launch_context()
+            # a new launch context, the compiled data held, a C++ error raised as taichi's own
+            ctx = held[3].make_launch_context()
             for slot, (setter, value) in enumerate(zip(self._scalars, (args[i] for i in self._values))):
                 setter(ctx, (slot,), value)
-            held[4].launch_kernel(held[3], ctx)
+            try:
+                held[5].launch_kernel(held[4], ctx)
+            except Exception as e:          # as Kernel.launch_kernel does
+                raise _taichi_exception(e) from None
             return None
         result = self.kernel(*args)                  # compiles or loads it, and launches
         key = primal.ensure_compiled(*args)          # now a lookup
         table = primal.compiled_kernels
         instance = table[key]
         data = prog = None
-        if self._direct:
+        if self._direct and not getattr(primal, "has_print", True):
             import taichi as ti
             prog = ti.lang.impl.get_runtime().prog
             data = prog.compile_kernel(prog.config(), prog.get_device_caps(), instance)
-        self._held = (tuple(args[i] for i in self._templates), table, instance, data, prog)
+        self._held = (tuple(args[i] for i in self._templates), table, key, instance, data, prog)
         return result

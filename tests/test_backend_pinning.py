@@ -65,10 +65,15 @@ def test_the_bound_threads_are_the_workers_that_run_a_parallel_kernel(monkeypatc
             x[i] = v
 
     busy(1)
-    before = {t: _run_ns(t) for t in bound}
-    busy(400)                                   # about 0.2-0.4 s of work in all
-    ran = {t: (_run_ns(t) - before[t]) * 1e-9 for t in bound}
-    assert all(s > 0.02 for s in ran.values()), ran
+    started = _threads() - before
+    ran0 = {t: _run_ns(t) for t in started}
+    busy(200 * len(allowed))                    # about 0.2 s of work per CPU
+    ran = {t: (_run_ns(t) - ran0[t]) * 1e-9 for t in started}
+    total = sum(ran.values())
+    # each bound thread did a good part of the work, and together nearly all of what the
+    # threads this init started did (a compile or cache thread does none of it)
+    assert all(ran[t] > 0.25 * total / len(allowed) for t in bound), ran
+    assert sum(ran[t] for t in bound) > 0.9 * total, ran
     backend.init("cpu", 1, "f32")
 
 
@@ -100,7 +105,22 @@ def test_pin_workers_refuses_what_it_cannot_do_safely(monkeypatch):
     assert backend.pin_workers([10, 11, 12, 13], 1) == ()
     assert backend.pin_workers([10, 11, 12, 13, 14], 2) == ()
     assert backend.pin_workers([10, 11, 12], 4) == ()
+    assert backend.pin_workers([10, 11, 12, 20, 21, 30], 4) == ()       # ids not consecutive
+    monkeypatch.setenv(backend.PIN_ENV, "off")
+    assert backend.pin_workers([13, 14, 15, 16], 4) == ()
+    monkeypatch.delenv(backend.PIN_ENV)
     assert calls == []
     # four workers, the newest four of the threads started, in id order onto the CPUs
     assert backend.pin_workers([14, 10, 11, 12, 13, 15, 16], 4) == (0, 1, 2, 3)
     assert calls == [(13, {0}), (14, {1}), (15, {2}), (16, {3})]
+
+    # binding refused for the third worker: the two bound first are let go again
+    calls.clear()
+
+    def refuse_third(tid, cpus):
+        if tid == 15 and len(cpus) == 1:
+            raise PermissionError("not allowed")
+        calls.append((tid, set(cpus)))
+    monkeypatch.setattr(os, "sched_setaffinity", refuse_third, raising=False)
+    assert backend.pin_workers([13, 14, 15, 16], 4) == ()
+    assert calls == [(13, {0}), (14, {1}), (13, {0, 1, 2, 3}), (14, {0, 1, 2, 3})]

@@ -1,5 +1,6 @@
 """The plate scenario end to end, the Bekker fit, the run directory and bad input via the CLI."""
 import json
+import os
 
 import numpy as np
 import pytest
@@ -54,6 +55,10 @@ def test_plate_run_directory(plate_run):
                 "wall_time_s", "real_time_factor"):
         assert key in meta
     assert meta["cfg_optimization"] is False          # the suite compiles as --quick-compile does (conftest)
+    # the workers' CPUs: distinct, within this process's, and bound only when as many as those
+    allowed = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else []
+    assert isinstance(meta["pinned_cpus"], list) and len(set(meta["pinned_cpus"])) == len(meta["pinned_cpus"])
+    assert meta["pinned_cpus"] in ([], allowed)
     assert meta["real_time_factor"] == pytest.approx(meta["wall_time_s"] / meta["sim_time_s"])
     import yaml
 

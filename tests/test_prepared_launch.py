@@ -92,7 +92,7 @@ def test_the_direct_launch_sets_scalars_as_taichi_does(ti32):
     dst = ti.field(ti.f32, 3)
     launch = PreparedLaunch(put)
     launch(dst, 0.0, 0, 0)                       # the plain call, which holds the instance
-    assert launch._held is not None and launch._held[3] is not None
+    assert launch._held is not None and launch._held[4] is not None
     for a, b, c in ((1.5, np.int64(-3), 7), (-2.25, 4, np.uint32(9))):
         launch(dst, a, b, c)
         assert dst.to_numpy().tolist() == [a, float(b), float(c)]
@@ -105,8 +105,48 @@ def test_the_direct_launch_sets_scalars_as_taichi_does(ti32):
     summed = PreparedLaunch(total)
     assert summed._scalars == ()
     assert summed(dst, 2.0) == pytest.approx(2.0 * (-2.25 + 4.0 + 9.0))
-    assert summed._held[3] is None
+    assert summed._held[4] is None
     assert summed(dst, 1.0) == pytest.approx(-2.25 + 4.0 + 9.0)
+
+
+def test_a_printing_kernel_keeps_taichis_launch_and_errors_are_taichis(ti32, capfd):
+    """Taichi learns that a kernel prints only when it compiles it, so the choice is made
+    when the instance is held: a printing kernel keeps taichi's launch (which syncs, so the
+    line is out when the call returns).  On the direct path an error of the C++ launch is
+    raised as taichi raises it (a debug-mode bounds check: taichi's TaichiAssertionError,
+    a RuntimeError, not the core module's bare AssertionError)."""
+    import taichi as ti
+
+    from terratire.engine import backend
+    from terratire.engine.backend import PreparedLaunch
+
+    @ti.kernel
+    def shout(v: ti.i32):
+        print("value", v)
+
+    launch = PreparedLaunch(shout)
+    launch(1)
+    launch(7)
+    assert launch._held[4] is None
+    assert "value 7" in capfd.readouterr().out
+
+    backend.init("cpu", 1, "f32", debug=True)
+    small = ti.field(ti.f32, 4)
+
+    @ti.kernel
+    def poke(dst: ti.template(), i: ti.i32):
+        dst[i] = 1.0
+
+    prepared = PreparedLaunch(poke)
+    prepared(small, 0)
+    assert prepared._held[4] is not None
+    with pytest.raises(Exception) as plain_error:
+        poke(small, 9)
+    with pytest.raises(Exception) as prepared_error:
+        prepared(small, 9)
+    assert type(prepared_error.value) is type(plain_error.value)
+    assert isinstance(prepared_error.value, RuntimeError)
+    backend.init("cpu", 1, "f32")
 
 
 def test_without_taichis_internals_it_is_the_plain_call():
