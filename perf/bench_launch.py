@@ -9,9 +9,11 @@ cost apart from any physics: one launch of ``tasks`` top-level parallel loops, e
 
 ``--work W`` gives each element W sines (about 15 ns each) instead: a task of the size of
 the main job's (924 elements of 0.3 us: ``--n 924 --work 20``) shows whether a second
-thread takes part in it at all.  On the 2-vCPU VM it did not, at times, while ten times
-the elements ran 1.9x faster (docs/performance.md, "On the VM of 2026-12-24"): taichi's
-workers are woken for every task, and a halted vCPU wakes late.
+thread takes part in it at all.  On the 2-vCPU VM it did not while the OS placed taichi's
+woken workers, which queued the second behind the first on one vCPU; with the workers
+bound one to each CPU (engine.backend.pin_workers, which backend.init does) the task ran
+1.9x faster on two threads (docs/performance.md, "Taichi's workers bound to the CPUs").
+``TERRATIRE_PIN_THREADS=0`` measures the unbound case.
 
     python -m terratire.perf.bench_launch [--threads 1 2] [--tasks 1 4 16] [--n 0 256 4096] [--work 0]
 
