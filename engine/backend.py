@@ -333,11 +333,11 @@ def _scalar_setter(annotation):
     from taichi.types import primitive_types
     from taichi.types.utils import is_signed
 
+    name = annotation.to_string() if hasattr(annotation, "to_string") else str(annotation)   # for the error
     if id(annotation) in primitive_types.real_type_ids:
         def set_real(ctx, slot, v):
             if not isinstance(v, (float, int, np.floating, np.integer)):
-                raise TaichiRuntimeTypeError.get(slot, annotation.to_string() if hasattr(annotation, "to_string")
-                                                 else str(annotation), type(v))
+                raise TaichiRuntimeTypeError.get(slot, name, type(v))
             ctx.set_arg_float(slot, float(v))
         return set_real
     if id(annotation) in primitive_types.integer_type_ids:
@@ -347,19 +347,10 @@ def _scalar_setter(annotation):
 
         def set_integer(ctx, slot, v):
             if not isinstance(v, (int, np.integer)):
-                raise TaichiRuntimeTypeError.get(slot, annotation.to_string() if hasattr(annotation, "to_string")
-                                                 else str(annotation), type(v))
+                raise TaichiRuntimeTypeError.get(slot, name, type(v))
             (ctx.set_arg_int if signed else ctx.set_arg_uint)(slot, int(v))
         return set_integer
     return None
-
-
-def _taichi_exception(e: Exception) -> Exception:
-    """An exception from taichi's C++ launch as taichi's own launch raises it
-    (``handle_exception_from_cpp``: e.g. a debug-mode bounds check's TaichiAssertionError)."""
-    from taichi.lang.exception import handle_exception_from_cpp
-
-    return handle_exception_from_cpp(e)
 
 
 class PreparedLaunch:
@@ -440,8 +431,9 @@ class PreparedLaunch:
                 setter(ctx, (slot,), value)
             try:
                 held[5].launch_kernel(held[4], ctx)
-            except Exception as e:          # as Kernel.launch_kernel does
-                raise _taichi_exception(e) from None
+            except Exception as e:          # raised as Kernel.launch_kernel raises it (a debug-mode
+                from taichi.lang.exception import handle_exception_from_cpp    # assertion, say)
+                raise handle_exception_from_cpp(e) from None
             return None
         result = self.kernel(*args)                  # compiles or loads it, and launches
         key = primal.ensure_compiled(*args)          # now a lookup
