@@ -12,10 +12,6 @@ def _allowed():
     return sorted(os.sched_getaffinity(0))
 
 
-def _threads():
-    return {int(t) for t in os.listdir("/proc/self/task")}
-
-
 def _bound_threads(among):
     """{thread id: its CPU} for the threads of ``among`` bound to exactly one CPU."""
     out = {}
@@ -46,12 +42,12 @@ def test_the_bound_threads_are_the_workers_that_run_a_parallel_kernel(monkeypatc
     monkeypatch.delenv(backend.PIN_ENV, raising=False)
     allowed = _allowed()
     main_before = os.sched_getaffinity(0)
-    before = _threads()
+    before = backend._threads_now()
     info = backend.init("cpu", len(allowed), "f32")
     assert info.pinned_cpus == tuple(allowed)
     assert os.sched_getaffinity(0) == main_before
     # the threads this init started (an earlier init's idle workers may live on beside them)
-    bound = _bound_threads(_threads() - before)
+    bound = _bound_threads(backend._threads_now() - before)
     assert sorted(bound.values()) == allowed
 
     x = ti.field(ti.f32, 64 * 1024)
@@ -65,7 +61,7 @@ def test_the_bound_threads_are_the_workers_that_run_a_parallel_kernel(monkeypatc
             x[i] = v
 
     busy(1)
-    started = _threads() - before
+    started = backend._threads_now() - before
     ran0 = {t: _run_ns(t) for t in started}
     busy(200 * len(allowed))                    # about 0.2 s of work per CPU
     ran = {t: (_run_ns(t) - ran0[t]) * 1e-9 for t in started}
@@ -86,9 +82,9 @@ def test_fewer_workers_than_cpus_or_the_switch_off_bind_nothing(monkeypatch):
     assert backend.init("cpu", 1, "f32").pinned_cpus == ()
     assert backend.init("cpu", len(allowed) + 1, "f32").pinned_cpus == ()
     monkeypatch.setenv(backend.PIN_ENV, "0")
-    before = _threads()
+    before = backend._threads_now()
     assert backend.init("cpu", len(allowed), "f32").pinned_cpus == ()
-    started = _threads() - before
+    started = backend._threads_now() - before
     assert len(started) >= len(allowed) and _bound_threads(started) == {}
     backend.init("cpu", 1, "f32")
 
