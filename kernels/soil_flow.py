@@ -23,6 +23,7 @@ This module holds Taichi funcs only; it never imports ``engine``.
 import taichi as ti
 
 from . import contact as ct
+from . import spread as sp
 from . import subsoil_stress as ss
 
 UNSET = -1          # berm_from: no target chosen yet
@@ -128,16 +129,23 @@ def func_displace(
     # update below has one writer, and is written as a load and a store: in a parallel task
     # Taichi makes += on a field an atomic add (a compare-and-swap loop for floats on the
     # CPU) whatever the writers.
-    for line in range(u[2 * along], u[2 * along + 1]):
-        moved = ti.Vector([0.0, 0.0, 0.0])
-        for c in range(u[2 * axis], u[2 * axis + 1]):
-            i, j = line, c
-            if ti.static(axis == 0):
-                i, j = c, line
-            moved += func_displace_column(prm, h0, cell_area, axis, n_cols, lo, hi, nz, mass_in, rho_p_in, i, j,
-                                          lowest_io, displaced_io, berm_from_io, berm_io, offset_io, surface_io,
-                                          surface_change_io, displacement_work_io)
-        flow_io[line] = flow_io[line] + moved
+    first = u[2 * along]
+    n_lines = ti.max(u[2 * along + 1] - first, 0)
+    # the lines dealt to the threads in turn (kernels.spread: a loop of at most 512 would run
+    # on one thread)
+    for m in range(sp.func_spread_range(n_lines)):
+        f = sp.func_spread_item(m, n_lines)
+        if f < n_lines:
+            line = first + f
+            moved = ti.Vector([0.0, 0.0, 0.0])
+            for c in range(u[2 * axis], u[2 * axis + 1]):
+                i, j = line, c
+                if ti.static(axis == 0):
+                    i, j = c, line
+                moved += func_displace_column(prm, h0, cell_area, axis, n_cols, lo, hi, nz, mass_in, rho_p_in, i,
+                                              j, lowest_io, displaced_io, berm_from_io, berm_io, offset_io,
+                                              surface_io, surface_change_io, displacement_work_io)
+            flow_io[line] = flow_io[line] + moved
 
 
 @ti.func

@@ -24,6 +24,7 @@ import taichi as ti
 from . import compaction as kc
 from . import contact as ct
 from . import soil_flow as sf
+from . import spread as sp
 from . import subsoil_stress as ss
 
 
@@ -346,29 +347,38 @@ def func_fast_coarse_stress(terrain: ti.template()):
     us on the 2-core VM, depending on its spell), and a coarse band is due one
     interval in 8 or 16: a task per band was that cost every interval for each."""
     if ti.static(has_coarse_bands(terrain.bands)):
-        n_all = 0
+        # the items: on the CPU a row of nodes, dealt to the threads in turn (kernels.spread;
+        # a row, so that two threads never write nodes side by side), on a GPU a node
+        per_row = ti.static(sp.on_cpu())
+        n_items = 0
         for b in ti.static(terrain.bands):
             if ti.static(b.c > 1):
                 r = ss.func_coarse_nodes(b.sregion[None], b.c)
-                n_all += (r[1] - r[0]) * (r[3] - r[2])
-        for t in range(n_all):
-            first = 0                   # the flattened index of the current band's first node
+                n_items += (r[1] - r[0]) * (1 if ti.static(per_row) else r[3] - r[2])
+        for it in range(sp.func_spread_range(n_items)):
+            t = sp.func_spread_item(it, n_items)
+            first = 0                   # the index of the current band's first item
             for b in ti.static(terrain.bands):
                 if ti.static(b.c > 1):
                     r = ss.func_coarse_nodes(b.sregion[None], b.c)
                     nj = r[3] - r[2]
-                    n_b = (r[1] - r[0]) * nj
+                    n_b = (r[1] - r[0]) * (1 if ti.static(per_row) else nj)
                     if first <= t < first + n_b:
-                        m = t - first
-                        ic, jc = r[0] + m // nj, r[2] + m % nj
+                        ic, j0, j1 = r[0] + t - first, r[2], r[3]
+                        if ti.static(not per_row):
+                            m = t - first
+                            ic, j0 = r[0] + m // nj, r[2] + m % nj
+                            j1 = j0 + 1
                         bb = b.bbox[None]
                         cap = b.cap[None]
                         n_loads = b.count[None]
-                        for g in ti.static(b.runs):
-                            ss.func_stress_coarse_node(g[0], g[1], g[2], ti.static(b.level_lanes),
-                                                       ti.static(terrain.origin[0]), ti.static(terrain.origin[1]),
-                                                       ti.static(terrain.dx), b.c, b.z_first, b.h_level,
-                                                       b.n_levels, b.xy, b.force, n_loads, bb, cap, ic, jc, b.coarse)
+                        for jc in range(j0, j1):
+                            for g in ti.static(b.runs):
+                                ss.func_stress_coarse_node(g[0], g[1], g[2], ti.static(b.level_lanes),
+                                                           ti.static(terrain.origin[0]),
+                                                           ti.static(terrain.origin[1]), ti.static(terrain.dx), b.c,
+                                                           b.z_first, b.h_level, b.n_levels, b.xy, b.force, n_loads,
+                                                           bb, cap, ic, jc, b.coarse)
                     first += n_b
 
 
@@ -391,18 +401,35 @@ def func_fast_columns(terrain: ti.template()):
     (a band moved now or at the update before, the one-soil flow's columns now and before),
     which hold every due band's compaction region."""
     u = ss.func_union(ss.func_union(terrain.flow_region[0], terrain.flow_region[1]), terrain.surf_region[1])
-    for i, j in ti.ndrange((u[0], u[1]), (u[2], u[3])):
-        for b in ti.static(terrain.bands):
-            if ti.static(b.c == 1):
-                sr = b.sregion[None]
-                if sr[0] <= i < sr[1] and sr[2] <= j < sr[3]:
-                    func_band_stress_column(terrain, b, i, j)
-        for b in ti.static(terrain.bands):
-            cr = b.cregion[None]
-            if cr[0] <= i < cr[1] and cr[2] <= j < cr[3]:
-                func_band_compact_column(terrain, b, i, j)
-        kc.func_surface_column(ti.static(terrain.base_z), terrain.band_height, terrain.surface_offset,
-                               terrain.surface, terrain.surface_change, i, j)
+    if ti.static(sp.on_cpu()):
+        # the rows of columns dealt to the threads in turn (kernels.spread): the work sits
+        # under the tire; a row, not a column, so that two threads never write columns side
+        # by side in one cache line
+        n_rows = ti.max(u[1] - u[0], 0)
+        for m in range(sp.func_spread_range(n_rows)):
+            r = sp.func_spread_item(m, n_rows)
+            if r < n_rows:
+                for j in range(u[2], u[3]):
+                    func_fast_column(terrain, u[0] + r, j)
+    else:                       # a GPU thread per column
+        for i, j in ti.ndrange((u[0], u[1]), (u[2], u[3])):
+            func_fast_column(terrain, i, j)
+
+
+@ti.func
+def func_fast_column(terrain: ti.template(), i, j):
+    """func_fast_columns' work on column (i, j)."""
+    for b in ti.static(terrain.bands):
+        if ti.static(b.c == 1):
+            sr = b.sregion[None]
+            if sr[0] <= i < sr[1] and sr[2] <= j < sr[3]:
+                func_band_stress_column(terrain, b, i, j)
+    for b in ti.static(terrain.bands):
+        cr = b.cregion[None]
+        if cr[0] <= i < cr[1] and cr[2] <= j < cr[3]:
+            func_band_compact_column(terrain, b, i, j)
+    kc.func_surface_column(ti.static(terrain.base_z), terrain.band_height, terrain.surface_offset, terrain.surface,
+                           terrain.surface_change, i, j)
 
 
 @ti.kernel
