@@ -102,3 +102,32 @@ def test_counts_on_the_command_line_are_whole_and_positive():
     for bad in ("0", "-2", "1.5", "x"):
         with pytest.raises(argparse.ArgumentTypeError, match="whole number >= 1"):
             positive_int(bad)
+
+
+def test_bench_cores_speedups_are_over_the_same_rounds_one_thread_row():
+    """perf/bench_cores: a row's speed-up is its round's one-thread time per element-step
+    over its own, kernel by kernel (a round starts the backend anew, so rounds are not mixed)."""
+    from terratire.perf.bench_cores import speedups
+
+    rows = speedups([
+        {"round": 0, "kernel": "throughput", "threads": 1, "ns_per_element_step": 0.5},
+        {"round": 0, "kernel": "throughput", "threads": 2, "ns_per_element_step": 0.5},
+        {"round": 0, "kernel": "latency", "threads": 1, "ns_per_element_step": 6.0},
+        {"round": 0, "kernel": "latency", "threads": 2, "ns_per_element_step": 3.0},
+        {"round": 1, "kernel": "throughput", "threads": 1, "ns_per_element_step": 0.4},
+        {"round": 1, "kernel": "throughput", "threads": 2, "ns_per_element_step": 0.2},
+        {"round": 2, "kernel": "latency", "threads": 2, "ns_per_element_step": 3.0},
+    ])
+    assert [r["speedup"] for r in rows] == [1.0, 1.0, 1.0, 2.0, 1.0, 2.0, None]
+
+
+def test_bench_cores_runs_its_kernels_on_one_thread(ti32, tmp_path):
+    """perf/bench_cores end to end on one thread, one round: both kernels timed, the JSON written."""
+    import json
+
+    from terratire.perf import bench_cores
+
+    bench_cores.main(["--threads", "1", "--rounds", "1", "--repeats", "2", "--out", str(tmp_path)])
+    rec = json.loads((tmp_path / "bench_cores.json").read_text())
+    assert {r["kernel"] for r in rec["rows"]} == {"throughput", "latency"}
+    assert all(r["s"] > 0.0 and r["speedup"] == 1.0 for r in rec["rows"])
