@@ -13,6 +13,8 @@ Passes: every pass places the wheel at ``start_x_m`` and runs all phases on the 
 """
 from __future__ import annotations
 
+import contextlib
+import gc
 import math
 import time
 from pathlib import Path
@@ -43,6 +45,25 @@ DEFAULT_DT_FRACTION = 0.8
 # terrain intervals between reads of the error word (kernels.diagnostics ERROR_*), counted
 # over the whole run, and at the end of every phase: one 0-d copy per 25 intervals
 CHECK_EVERY = 25
+
+
+@contextlib.contextmanager
+def frozen_gc():
+    """Python's cycle collector kept off the objects that exist when a run's loop starts.
+
+    Why: a run's loop allocates a few small objects per interval, so the collector runs
+    every few hundred intervals, and now and then it walks every object of the process
+    (taichi's, numpy's and the configuration's: 73k on the main job): measured on the main
+    job on two threads, the longest of 1920 intervals took 21.7 ms with the collector so and
+    3.3 ms frozen (2 ms is real time), and the mean 1 % less.  ``gc.freeze`` moves those
+    objects to a generation the collector never walks; garbage made during the loop is still
+    collected, and what was frozen goes back to the collector at the end."""
+    gc.collect()
+    gc.freeze()
+    try:
+        yield
+    finally:
+        gc.unfreeze()
 # "terrain": loads, stress and compaction in one launch (the run); separately when time_stages
 # wall time per part (WheelRun.stage_s): "interval" holds the intervals launched as one
 # (kernels.wheel_interval), the others the parts launched apart (the staged profile, a GPU)
@@ -333,7 +354,6 @@ class WheelRun:
         checkpoint once its wall-time period has elapsed; SIGINT and SIGTERM are then held
         back to the next safe point, and a run stopped early (a signal, an error) writes one
         more checkpoint of its last safe point, unless its error word is set."""
-        import contextlib
 
         from .checkpoint import DeferSignals, Position
 
@@ -359,7 +379,7 @@ class WheelRun:
                 hook.write(self)
 
         try:
-            with defer if defer is not None else contextlib.nullcontext():
+            with defer if defer is not None else contextlib.nullcontext(), frozen_gc():
                 for p in range(start.pass_index, sc.passes):
                     resumed = p == start.pass_index and start.inside
                     if resumed:

@@ -116,3 +116,27 @@ def test_tests_compile_into_their_own_kernel_cache(repo, tmp_path, monkeypatch):
     cfg = ti.lang.impl.current_cfg()
     assert cfg.offline_cache_max_size_of_files == 100 * 1024 * 1024           # Taichi's default
     assert Path(cfg.offline_cache_file_path) == tmp_path / "kernels"
+
+
+def test_the_run_loop_freezes_the_objects_it_starts_with_and_collects_its_own_garbage():
+    """engine.simulation.frozen_gc: inside, the process's existing objects sit in the frozen
+    generation (the collector does not walk them, which cost a 21.7 ms interval on the main
+    job), a reference cycle made inside is still collected, and at the end nothing stays frozen."""
+    import gc
+    import weakref
+
+    from terratire.engine.simulation import frozen_gc
+
+    class Node:
+        pass
+
+    assert gc.get_freeze_count() == 0
+    with frozen_gc():
+        assert gc.get_freeze_count() > 1000
+        a, b = Node(), Node()
+        a.other, b.other = b, a
+        gone = weakref.ref(a)
+        del a, b
+        gc.collect()
+        assert gone() is None
+    assert gc.get_freeze_count() == 0
