@@ -638,9 +638,10 @@ def write_steady_series(out_dir: Path, names: Sequence[str]) -> str:
         d = out_dir / name
         try:
             summary = json.loads((d / "summary.json").read_text())
-            with open(d / "timeseries.csv") as fh:
-                columns = fh.readline().strip().split(",")
-            table = np.loadtxt(d / "timeseries.csv", delimiter=",", skiprows=1, ndmin=2)
+            header, *rows = (d / "timeseries.csv").read_text().splitlines()
+            columns = header.strip().split(",")
+            # a point shorter than one recorded row has its header alone: no rows, no warning
+            table = np.loadtxt(rows, delimiter=",", ndmin=2) if rows else np.empty((0, len(columns)))
         except (OSError, ValueError):
             continue
         window = summary.get("window_s")

@@ -486,3 +486,25 @@ def test_an_inline_base_scenario_resolves_names_beside_the_study_file(repo, tmp_
     path.write_text(yaml.safe_dump({"scenario": scenario, "axes": [{"key": "passes", "values": [1]}]}))
     with pytest.raises(ConfigError, match=r"inline.yaml: scenario: terrain.spacing_m"):
         st.plan_study(*st.load_study(path))
+
+
+def test_steady_series_keeps_a_point_without_rows_as_an_empty_table_and_warns_nothing(tmp_path):
+    """A point too short for one recorded row has only its time series' header: its table in
+    steady_series.npz is empty with the header's columns (NumPy's loadtxt used to warn "input
+    contained no data" for it), and a point with rows keeps those in its steady window."""
+    import warnings
+
+    from terratire.engine.study import write_steady_series
+
+    for name, rows in (("short", ""), ("long", "0.1,1.0\n0.2,2.0\n0.3,3.0\n")):
+        d = tmp_path / name
+        d.mkdir()
+        (d / "summary.json").write_text(json.dumps({"window_s": [0.15, 0.3]}))
+        (d / "timeseries.csv").write_text("t_s,fx_n\n" + rows)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        write_steady_series(tmp_path, ["short", "long"])
+    with np.load(tmp_path / "steady_series.npz") as f:
+        assert list(f["columns"]) == ["t_s", "fx_n"] and list(f["points"]) == ["short", "long"]
+        assert f["p_short"].shape == (0, 2)
+        assert f["p_long"].tolist() == [[0.2, 2.0], [0.3, 3.0]]
