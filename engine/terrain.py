@@ -146,11 +146,31 @@ def fast_schedule(top_depths, quadrature, nus, spacing: float, dt: float = FAST_
 SUB_POINTS_MIN = 8
 
 
-def sub_point_lists(groups, max_loads: int) -> Tuple[tuple, Tuple[bool, ...]]:
+# The fast update's bands sort their sub-point lists by column, so that a cell sums only the
+# points within kernels.subsoil_stress.BIN_REACH_DEPTHS depths of it (BinnedSubPoints), where
+# that is at most FAST_BIN_MAX_COLUMNS columns across (the main job's top cell: 5).  The
+# exact update sums every point.
+FAST_BINNED_SUB_POINTS = True
+FAST_BIN_MAX_COLUMNS = 9
+
+
+def sub_point_lists(groups, max_loads: int, binned_grid=None) -> Tuple[tuple, Tuple[bool, ...]]:
     """(lists, used): per stress group (or a band's run; Terrain.stress_groups' tuples) its
     SubPointList, or None where it sums through the footprint kernel, and whether it has
-    one (static, for the kernels: Taichi cannot test ``is None``)."""
-    lists = tuple(ks.SubPointList(max_loads, g[6], g[7]) if g[6] * g[7] >= SUB_POINTS_MIN else None for g in groups)
+    one (static, for the kernels: Taichi cannot test ``is None``).  ``binned_grid`` (shape,
+    spacing, cell height; a fast band's runs): lists binned by column where a cell's points
+    span at most FAST_BIN_MAX_COLUMNS columns (FAST_BINNED_SUB_POINTS)."""
+    def make(g):
+        if g[6] * g[7] < SUB_POINTS_MIN:
+            return None
+        if binned_grid is not None and FAST_BINNED_SUB_POINTS:
+            shape, spacing, h0 = binned_grid
+            width = ks.bin_half_width((g[5] - 0.5) * h0, spacing)     # the run's deepest initial centre
+            if 2 * width + 1 <= FAST_BIN_MAX_COLUMNS:
+                return ks.BinnedSubPoints(max_loads, g[6], g[7], shape, width)
+        return ks.SubPointList(max_loads, g[6], g[7])
+
+    lists = tuple(make(g) for g in groups)
     return lists, tuple(sub is not None for sub in lists)
 
 
@@ -173,7 +193,7 @@ class FastBand:
     """
     _data_oriented = True
 
-    def __init__(self, index, k0, k1, period, c, reach, runs, max_loads, shape, h0):
+    def __init__(self, index, k0, k1, period, c, reach, runs, max_loads, shape, h0, spacing):
         nx, ny, _ = shape
         self.index = int(index)
         # the coarse nodes' levels, h0 apart: the cells' initial centre depths and as many
@@ -187,7 +207,7 @@ class FastBand:
         self.k0, self.k1, self.period, self.c, self.reach, self.runs = int(k0), int(k1), int(period), int(c), \
             float(reach), tuple(runs)
         n = int(max_loads)
-        self.sub_points, self.sub_used = sub_point_lists(self.runs, n)
+        self.sub_points, self.sub_used = sub_point_lists(self.runs, n, (shape, spacing, h0))
         self.xy, self.force = ks.load_fields(n)
         self.axis, self.half = ks.footprint_fields(n)
         self.count = ti.field(ti.i32, ())
@@ -486,7 +506,8 @@ class Terrain(backend.StateBlock):
                                  ma, mc))
             reach = min((self.shape[0] + self.shape[1]) * self.dx,
                         max(r[2] for r in runs) * k1 * self.h0)
-            bands.append(FastBand(len(bands), k0, k1, period, c, reach, runs, self.max_loads, self.shape, self.h0))
+            bands.append(FastBand(len(bands), k0, k1, period, c, reach, runs, self.max_loads, self.shape, self.h0,
+                                  self.dx))
         return tuple(bands)
 
     # ------------------------------------------------------------------ state

@@ -78,10 +78,16 @@ def func_sum_loads(x, y, z, nu, q: ti.template(),
     pairs/s (300 loads), against 1.9e9 for the array-of-structs fields and one sum
     (strided loads, and the per-lane ``a W + b (H . d) / z`` on the critical path).
     """
-    z2 = z * z
-    sv = z * 0.0                          # sum of p W
-    sh = z * 0.0                          # sum of p (H . d)
-    for k in range(n_loads):
+    sv, sh = func_load_range_sums(x, y, z * z, nu, q, load_xy, load_force, 0, n_loads)
+    return func_pair_coefficients(z, nu, sv, sh)
+
+
+@ti.func
+def func_load_range_sums(x, y, z2, nu, q: ti.template(), load_xy: ti.template(), load_force: ti.template(), k0, k1):
+    """func_sum_loads' two sums (sv: of p W, sh: of p (H . d)) over loads [k0, k1)."""
+    sv = z2 * 0.0
+    sh = z2 * 0.0
+    for k in range(k0, k1):
         dx = x - load_xy[k][0]
         dy = y - load_xy[k][1]
         inv_r2 = 1.0 / (dx * dx + dy * dy + z2)
@@ -89,7 +95,13 @@ def func_sum_loads(x, y, z, nu, q: ti.template(),
         f = load_force[k]
         sv += p * f[2]
         sh += p * (f[0] * dx + f[1] * dy)
-    # pair coefficients a W and b H (module docstring), applied once per cell
+    return sv, sh
+
+
+@ti.func
+def func_pair_coefficients(z, nu, sv, sh):
+    """sigma_z from func_load_range_sums' sums: the pair coefficients a W and b H (module
+    docstring), applied once per cell."""
     return (-nu * INV_TWO_PI) * sv + (nu * (nu - 2.0) * INV_TWO_PI) * sh / z
 
 
@@ -165,10 +177,118 @@ class SubPointList:
     main job (whose top cell takes 3 x 10 points a load) ran 8-11 % faster than through the
     footprint kernel's unrolled points, for the same pairs (docs/performance.md)."""
 
+    binned = False
+
     def __init__(self, n_loads: int, m_along: int, m_across: int):
         self.m_along, self.m_across = int(m_along), int(m_across)
         self.xy, self.force = load_fields(max(1, int(n_loads) * self.m_along * self.m_across))
         self.count = ti.field(ti.i32, ())
+
+
+# A binned list (BinnedSubPoints) sums, for a cell at depth z, the points in the columns
+# within BIN_REACH_DEPTHS z of its own column's edge.  A point r from the cell adds
+# (z^2 / (z^2 + r^2))^((nu + 2) / 2) of what it adds straight above it: under a uniform
+# pressure the points beyond r = 4 z carry (1 + 16)^-nu/2 of the cell's stress (nu 6:
+# 2e-4, nu 4: 3.5e-3 of it), far below the fast update's contract (2 % of each field's
+# largest value) and its cutoff (1 % of a depth's axis stress).
+BIN_REACH_DEPTHS = 4.0
+
+
+def bin_half_width(depth_m: float, spacing_m: float) -> int:
+    """Columns on each side of a cell's own whose points a binned list sums for a cell at
+    most ``depth_m`` deep (BIN_REACH_DEPTHS; the cell sits mid-column, so its own column
+    already reaches half a spacing)."""
+    return max(0, int(math.ceil((BIN_REACH_DEPTHS * depth_m - 0.5 * spacing_m) / spacing_m - 1e-9)))
+
+
+@ti.data_oriented
+class BinnedSubPoints(SubPointList):
+    """A SubPointList also sorted by the grid column each point lies over (func_bin_points),
+    for the fast update's top cells: a cell sums the points of the columns within
+    ``half_width`` of its own (bin_half_width) instead of every point.
+
+    Why: the main job's top cell takes 3 x 10 points a load, about 1000 points under the
+    tire, and each of the 230 columns within its reach summed all of them, though a point
+    more than 4 depths (50 mm) away adds less than 2e-4 of the cell's stress: 5 x 5 columns
+    of points are about a seventh of them (docs/performance.md).
+
+    ``sorted_xy``, ``sorted_force``: the points in column order (row after row, i then j);
+    ``bin_start[i, j]``: the first sorted point of column (i, j), ``bin_start[i, ny]`` the
+    end of row i; written for the rows ``rows[0] .. rows[1]`` that hold points."""
+    binned = True
+
+    def __init__(self, n_loads: int, m_along: int, m_across: int, shape, half_width: int):
+        super().__init__(n_loads, m_along, m_across)
+        nx, ny = int(shape[0]), int(shape[1])
+        n = max(1, int(n_loads) * self.m_along * self.m_across)
+        self.sorted_xy, self.sorted_force = load_fields(n)
+        self.point_column = ti.Vector.field(2, ti.i32, n)
+        self.bin_start = ti.field(ti.i32, (nx, ny + 1))
+        self.bin_cursor = ti.field(ti.i32, (nx, ny))
+        self.rows = ti.field(ti.i32, 2)
+        self.half_width = int(half_width)
+
+
+def is_binned(sub) -> bool:
+    """Whether a stress group's list is a BinnedSubPoints (static, for the kernels)."""
+    return bool(getattr(sub, "binned", False))
+
+
+@ti.func
+def func_bin_points(origin_x: float, origin_y: float, spacing: float, sub: ti.template()):
+    """Sort a BinnedSubPoints' points (its first count[None]) by the column each lies over (a
+    counting sort, for a caller's serial loop, after func_expand_footprints); points beyond
+    the grid go to its edge columns.  Only the rows that hold points are written."""
+    nx, ny = ti.static(sub.bin_start.shape[0], sub.bin_start.shape[1] - 1)
+    n = sub.count[None]
+    lo, hi = nx, -1
+    for m in range(n):
+        p = sub.xy[m]
+        ci = ti.min(ti.max(ti.cast(ti.floor((p[0] - origin_x) / spacing), ti.i32), 0), nx - 1)
+        cj = ti.min(ti.max(ti.cast(ti.floor((p[1] - origin_y) / spacing), ti.i32), 0), ny - 1)
+        sub.point_column[m] = ti.Vector([ci, cj])
+        lo = ti.min(lo, ci)
+        hi = ti.max(hi, ci)
+    for i in range(lo, hi + 1):
+        for j in range(ny + 1):
+            sub.bin_start[i, j] = 0
+    for m in range(n):                  # counted one slot on: the running sum then gives starts
+        c = sub.point_column[m]
+        sub.bin_start[c[0], c[1] + 1] += 1
+    total = 0
+    for i in range(lo, hi + 1):
+        for j in range(ny + 1):
+            total += sub.bin_start[i, j]
+            sub.bin_start[i, j] = total
+        for j in range(ny):
+            sub.bin_cursor[i, j] = sub.bin_start[i, j]
+    for m in range(n):
+        c = sub.point_column[m]
+        at = sub.bin_cursor[c[0], c[1]]
+        sub.bin_cursor[c[0], c[1]] = at + 1
+        sub.sorted_xy[at] = sub.xy[m]
+        sub.sorted_force[at] = sub.force[m]
+    sub.rows[0] = lo
+    sub.rows[1] = hi
+
+
+@ti.func
+def func_sum_binned(x, y, z, nu, q: ti.template(), sub: ti.template(), i, j):
+    """func_sum_loads over a BinnedSubPoints' points in the columns within its half_width of
+    column (i, j) (func_bin_points): one contiguous run of sorted points per row."""
+    ny = ti.static(sub.bin_start.shape[1] - 1)
+    w = ti.static(sub.half_width)
+    z2 = z * z
+    sv = z * 0.0
+    sh = z * 0.0
+    j0 = ti.max(j - w, 0)
+    j1 = ti.min(j + w + 1, ny)
+    for ii in range(ti.max(i - w, sub.rows[0]), ti.min(i + w, sub.rows[1]) + 1):
+        a, b = func_load_range_sums(x, y, z2, nu, q, sub.sorted_xy, sub.sorted_force, sub.bin_start[ii, j0],
+                                    sub.bin_start[ii, j1])
+        sv += a
+        sh += b
+    return func_pair_coefficients(z, nu, sv, sh)
 
 
 @ti.func
@@ -313,7 +433,7 @@ def func_stress_grid(
     for i, j in ti.ndrange((u[0], u[1]), (u[2], u[3])):
         func_stress_column(nu, q, cutoff_f, lanes, origin_x, origin_y, spacing, k_begin, k_end, depth_in,
                            load_xy_in, load_force_in, load_axis_in, load_half_in, m_along, m_across, n_loads,
-                           bb, cap, i, j, sigma_out)
+                           bb, cap, i, j, sigma_out, 0)
 
 
 @ti.func
@@ -327,9 +447,13 @@ def func_stress_column(
     i, j,
     # Out:
     sigma_out: ti.template(),
+    # The group's sub-point list (static; 0 or None: none): a BinnedSubPoints is summed
+    # column by column, its points being the loads:
+    binned: ti.template(),
 ):
     """func_stress_grid's work on one column (i, j): its cells [k_begin, k_end), ``lanes`` at
-    a time, for a caller's own loop over columns (kernels.terrain_update's fused fast update)."""
+    a time, for a caller's own loop over columns (kernels.terrain_update's fused fast update);
+    with ``binned``, over the points of the columns near (i, j) only (func_sum_binned)."""
     x = origin_x + (i + 0.5) * spacing
     y = origin_y + (j + 0.5) * spacing
     ox = ti.max(0.0, ti.max(bb[0] - x, x - bb[1]))
@@ -341,8 +465,11 @@ def func_stress_column(
         z = ti.Vector([depth_in[i, j, min(k0 + lane, k_end - 1)] for lane in ti.static(range(lanes))])
         s = z * 0.0
         if n_loads > 0 and off2 <= (cutoff_f * z.max()) ** 2:
-            s = func_sum_footprints(x, y, z, nu, q, load_xy_in, load_force_in, load_axis_in, load_half_in,
-                                    n_loads, m_along, m_across)
+            if ti.static(is_binned(binned)):
+                s = func_sum_binned(x, y, z, nu, q, binned, i, j)
+            else:
+                s = func_sum_footprints(x, y, z, nu, q, load_xy_in, load_force_in, load_axis_in, load_half_in,
+                                        n_loads, m_along, m_across)
             if cap > 0.0:
                 s = ti.min(s, cap)
         for lane in ti.static(range(lanes)):

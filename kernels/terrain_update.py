@@ -32,8 +32,9 @@ def group_loads(sub_used, sub_points, n: int, group, xy, force, count):
     """What stress group ``n`` (a row of Terrain.stress_groups or FastBand.runs) sums, chosen
     at compile time: (xy, force, count field, footprint points along, across).  Its loads'
     sub-points, one point each, where the group has a list (sub_used[n]; expanded by
-    func_expand_sub_points); else the loads ``xy``, ``force``, ``count`` with the group's
-    own footprint points."""
+    func_expand_sub_points; a band's kernels.subsoil_stress.BinnedSubPoints is summed column
+    by column, func_band_stress_column); else the loads ``xy``, ``force``, ``count`` with the
+    group's own footprint points."""
     if sub_used[n]:
         sub = sub_points[n]
         return sub.xy, sub.force, sub.count, 1, 1
@@ -49,6 +50,16 @@ def func_expand_sub_points(sub_used: ti.template(), sub_points: ti.template(), x
     for n in ti.static(range(len(sub_points))):
         if ti.static(sub_used[n]):
             ss.func_expand_footprints(xy, force, axis, half, n_loads, sub_points[n])
+
+
+@ti.func
+def func_bin_sub_points(terrain: ti.template(), sub_points: ti.template()):
+    """Each binned list of ``sub_points`` sorted by column (kernels.subsoil_stress.func_bin_points),
+    for a caller's serial loop, after func_expand_sub_points."""
+    for n in ti.static(range(len(sub_points))):
+        if ti.static(ss.is_binned(sub_points[n])):
+            ss.func_bin_points(ti.static(terrain.origin[0]), ti.static(terrain.origin[1]), ti.static(terrain.dx),
+                               sub_points[n])
 
 
 @ti.func
@@ -216,6 +227,7 @@ def func_fast_schedule(terrain: ti.template(), dt, flush: ti.template()):
                 s_u = ss.func_union(b.region[0], b.region[1])
                 c_u = ss.func_union(s_u, b.region[2])
                 func_expand_sub_points(b.sub_used, b.sub_points, b.xy, b.force, b.axis, b.half, b.count[None])
+                func_bin_sub_points(terrain, b.sub_points)
                 b.sregion[None] = s_u
                 b.cregion[None] = c_u
                 dt_b = b.elapsed[None] * dt
@@ -301,7 +313,7 @@ def func_band_stress_column(terrain: ti.template(), b: ti.template(), i, j):
                                                                      b.count))
         ss.func_stress_column(g[0], g[1], g[2], g[3], ti.static(terrain.origin[0]), ti.static(terrain.origin[1]),
                               ti.static(terrain.dx), g[4], g[5], terrain.depth, xy, force, b.axis, b.half, m_along,
-                              m_across, count[None], bb, cap, i, j, terrain.sigma)
+                              m_across, count[None], bb, cap, i, j, terrain.sigma, b.sub_points[n])
 
 
 @ti.func
