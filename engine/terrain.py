@@ -35,6 +35,7 @@ from .stress_fft import FFTStress, fft_sizes
 from .stress_api import subsoil_stress, subsoil_stress_map  # noqa: F401 - the public API, re-exported
 from ..kernels import compaction as kc
 from ..kernels import soil_flow as sf
+from ..kernels import spread
 from ..kernels import subsoil_stress as ks
 from ..kernels import terrain_update as ku
 
@@ -146,10 +147,12 @@ def fast_schedule(top_depths, quadrature, nus, spacing: float, dt: float = FAST_
 SUB_POINTS_MIN = 8
 
 
-# The fast update's bands sort their sub-point lists by column, so that a cell sums only the
-# points within kernels.subsoil_stress.BIN_REACH_DEPTHS depths of it (BinnedSubPoints), where
-# that is at most FAST_BIN_MAX_COLUMNS columns across (the main job's top cell: 5).  The
-# exact update sums every point.
+# On the CPU the fast update's bands sort their sub-point lists by column, so that a cell
+# sums only the points within kernels.subsoil_stress.bin_reach_depths of it (BinnedSubPoints),
+# where that spans at most FAST_BIN_MAX_COLUMNS columns across (the main job's top cell: 5).
+# Wider, the points left out are few and the sort, serial, costs more than it saves; on a GPU
+# the sort would run on one thread (not measured there).  The exact update sums every point.
+# In the Terrain's reuse signature (Terrain._static_signature).
 FAST_BINNED_SUB_POINTS = True
 FAST_BIN_MAX_COLUMNS = 9
 
@@ -163,9 +166,9 @@ def sub_point_lists(groups, max_loads: int, binned_grid=None) -> Tuple[tuple, Tu
     def make(g):
         if g[6] * g[7] < SUB_POINTS_MIN:
             return None
-        if binned_grid is not None and FAST_BINNED_SUB_POINTS:
+        if binned_grid is not None and FAST_BINNED_SUB_POINTS and spread.on_cpu():
             shape, spacing, h0 = binned_grid
-            width = ks.bin_half_width((g[5] - 0.5) * h0, spacing)     # the run's deepest initial centre
+            width = ks.bin_half_width((g[5] - 0.5) * h0, spacing, g[0])   # the run's deepest initial centre
             if 2 * width + 1 <= FAST_BIN_MAX_COLUMNS:
                 return ks.BinnedSubPoints(max_loads, g[6], g[7], shape, width)
         return ks.SubPointList(max_loads, g[6], g[7])
@@ -181,7 +184,8 @@ class FastBand:
     Static: index (in Terrain.bands), k0, k1, period, c, reach (m: the reach of stress.fast_cutoff
     at the band's deepest initial depth), runs (the stress tasks: Terrain.stress_groups'
     tuples cut to the band), the coarse nodes' levels (n_levels from z_first, h_level
-    apart; level_lanes).  Fields: the load list of the interval with the largest total
+    apart; level_lanes), the runs' sub-point lists (sub_points, sub_used: sub_point_lists,
+    binned on the grid of ``shape`` and ``spacing``).  Fields: the load list of the interval with the largest total
     vertical load since the last update (xy, force, axis, half, count; w_max, N; cap, Pa;
     w_last, N: the total load of the last update's list),
     its box and regions (bbox; region: now, before, the one before; sregion,
@@ -240,8 +244,9 @@ def _static_signature(grid: TerrainGrid, soil: Soil, stress: StressOptions, max_
                       expected_loads: Optional[int], footprint_m, soil_flow) -> tuple:
     """Everything of a Terrain's arguments that fixes its fields' shapes or a compile-time
     constant of its kernels (engine.backend.reusable): the grid, the stress options, the load
-    capacity, the footprint, the one-soil flow, and of the soil the layer, Froehlich nu and
-    law of each cell (the layers' other parameters are fields, set by Terrain._load_soil)."""
+    capacity, the footprint, the one-soil flow, of the soil the layer, Froehlich nu and
+    law of each cell (the layers' other parameters are fields, set by Terrain._load_soil),
+    and whether the fast update's bands bin their sub-points (FAST_BINNED_SUB_POINTS)."""
     nz = grid.shape[2]
     h0 = float(grid.depth_m) / nz
     index = layer_of_depths(soil, [(k + 0.5) * h0 for k in range(nz)])
@@ -250,7 +255,7 @@ def _static_signature(grid: TerrainGrid, soil: Soil, stress: StressOptions, max_
     return (grid.model_dump_json(), stress.model_dump_json(), int(max_loads),
             None if expected_loads is None else int(expected_loads),
             None if footprint_m is None else tuple(float(v) for v in footprint_m),
-            None if soil_flow is None else tuple(soil_flow), cells)
+            None if soil_flow is None else tuple(soil_flow), cells, (FAST_BINNED_SUB_POINTS, FAST_BIN_MAX_COLUMNS))
 
 
 class Terrain(backend.StateBlock):

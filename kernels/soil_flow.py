@@ -134,9 +134,9 @@ def func_displace(
     # the lines dealt to the threads in turn (kernels.spread: a loop of at most 512 would run
     # on one thread)
     for m in range(sp.func_spread_range(n_lines)):
-        f = sp.func_spread_item(m, n_lines)
-        if f < n_lines:
-            line = first + f
+        offset = sp.func_spread_item(m, n_lines)
+        if offset < n_lines:
+            line = first + offset
             moved = ti.Vector([0.0, 0.0, 0.0])
             for c in range(u[2 * axis], u[2 * axis + 1]):
                 i, j = line, c

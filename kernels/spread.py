@@ -6,8 +6,8 @@ Why: taichi 1.7.4 splits a top-level range-for on the CPU statically (its IR pas
 iterations runs on one thread whatever T, and a longer one gives each thread one
 contiguous piece of it.  The fast update's loops are of both kinds: the berms' lines
 along the track (about 40: one thread), and the columns around the wheel, whose work
-sits under the tire, in one part of the flattened range (docs/performance.md, "Items
-dealt to the threads in turn").
+sits under the tire, in one part of the flattened range (docs/performance.md, "Taichi's
+split of a CPU range-for").
 
 ``func_spread_range(n)`` is the range such a loop runs over, and ``func_spread_item(m,
 n)`` the item of its iteration m: thread t's block holds items t, t + T, t + 2 T, ...,
@@ -34,8 +34,8 @@ def on_cpu() -> bool:
 
 @ti.func
 def func_block(n, threads: ti.template()):
-    """The iterations taichi gives each thread of a split range-for of func_range(n, threads)
-    iterations: max(ceil(n / threads), 512), which the split of threads x that gives back."""
+    """The block B = max(ceil(n / threads), 512) of n items on ``threads``: a range-for of
+    threads x B iterations, split by taichi, gives each thread exactly B of them."""
     return ti.max((n + threads - 1) // threads, TAICHI_CPU_MIN_BLOCK)
 
 

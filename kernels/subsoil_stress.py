@@ -185,20 +185,27 @@ class SubPointList:
         self.count = ti.field(ti.i32, ())
 
 
-# A binned list (BinnedSubPoints) sums, for a cell at depth z, the points in the columns
-# within BIN_REACH_DEPTHS z of its own column's edge.  A point r from the cell adds
-# (z^2 / (z^2 + r^2))^((nu + 2) / 2) of what it adds straight above it: under a uniform
-# pressure the points beyond r = 4 z carry (1 + 16)^-nu/2 of the cell's stress (nu 6:
-# 2e-4, nu 4: 3.5e-3 of it), far below the fast update's contract (2 % of each field's
-# largest value) and its cutoff (1 % of a depth's axis stress).
-BIN_REACH_DEPTHS = 4.0
+# A binned list (BinnedSubPoints) sums, for a cell at depth z, the points of the columns
+# whose centres lie within f z of the cell's own, f the reach beyond which a uniform load's
+# points carry BIN_TOLERANCE of the cell's stress: a point r away adds (1 + r^2 / z^2)^(-(nu
+# + 2) / 2) of what it adds straight above, so those beyond f z carry (1 + f^2)^(-nu / 2) of
+# it, f = sqrt(BIN_TOLERANCE^(-2 / nu) - 1): 3 depths at nu 6, 5.5 at nu 4, 10 at nu 3.
+# The tolerance sits ten times below the fast update's cutoff (1 % of a depth's axis
+# stress) and twenty below its contract (2 % of each field's largest value).
+BIN_TOLERANCE = 1e-3
 
 
-def bin_half_width(depth_m: float, spacing_m: float) -> int:
+def bin_reach_depths(nu: float) -> float:
+    """f of the comment above: the reach of a binned cell, in depths, for Froehlich's nu."""
+    return math.sqrt(BIN_TOLERANCE ** (-2.0 / nu) - 1.0)
+
+
+def bin_half_width(depth_m: float, spacing_m: float, nu: float) -> int:
     """Columns on each side of a cell's own whose points a binned list sums for a cell at
-    most ``depth_m`` deep (BIN_REACH_DEPTHS; the cell sits mid-column, so its own column
-    already reaches half a spacing)."""
-    return max(0, int(math.ceil((BIN_REACH_DEPTHS * depth_m - 0.5 * spacing_m) / spacing_m - 1e-9)))
+    most ``depth_m`` deep (bin_reach_depths from the cell; it sits mid-column, so its own
+    column already reaches half a spacing)."""
+    reach = bin_reach_depths(nu) * depth_m
+    return max(0, int(math.ceil((reach - 0.5 * spacing_m) / spacing_m - 1e-9)))
 
 
 @ti.data_oriented
@@ -207,10 +214,10 @@ class BinnedSubPoints(SubPointList):
     for the fast update's top cells: a cell sums the points of the columns within
     ``half_width`` of its own (bin_half_width) instead of every point.
 
-    Why: the main job's top cell takes 3 x 10 points a load, about 1000 points under the
-    tire, and each of the 230 columns within its reach summed all of them, though a point
-    more than 4 depths (50 mm) away adds less than 2e-4 of the cell's stress: 5 x 5 columns
-    of points are about a seventh of them (docs/performance.md).
+    Why: a shallow cell needs many quadrature points a load (the main job's top cell 3 x
+    10), and every column within its reach summed every one of them, though the points more
+    than a few depths away carry almost nothing of its stress (BIN_TOLERANCE; measured in
+    docs/performance.md, "The top cell's points binned by column").
 
     ``sorted_xy``, ``sorted_force``: the points in column order (row after row, i then j);
     ``bin_start[i, j]``: the first sorted point of column (i, j), ``bin_start[i, ny]`` the
@@ -235,6 +242,12 @@ def is_binned(sub) -> bool:
 
 
 @ti.func
+def func_column_index(v, origin: float, spacing: float, n: ti.template()):
+    """The index of the column (0 to n - 1) over coordinate v, the grid's edge beyond it."""
+    return ti.min(ti.max(ti.cast(ti.floor((v - origin) / spacing), ti.i32), 0), n - 1)
+
+
+@ti.func
 def func_bin_points(origin_x: float, origin_y: float, spacing: float, sub: ti.template()):
     """Sort a BinnedSubPoints' points (its first count[None]) by the column each lies over (a
     counting sort, for a caller's serial loop, after func_expand_footprints); points beyond
@@ -244,8 +257,8 @@ def func_bin_points(origin_x: float, origin_y: float, spacing: float, sub: ti.te
     lo, hi = nx, -1
     for m in range(n):
         p = sub.xy[m]
-        ci = ti.min(ti.max(ti.cast(ti.floor((p[0] - origin_x) / spacing), ti.i32), 0), nx - 1)
-        cj = ti.min(ti.max(ti.cast(ti.floor((p[1] - origin_y) / spacing), ti.i32), 0), ny - 1)
+        ci = func_column_index(p[0], origin_x, spacing, nx)
+        cj = func_column_index(p[1], origin_y, spacing, ny)
         sub.point_column[m] = ti.Vector([ci, cj])
         lo = ti.min(lo, ci)
         hi = ti.max(hi, ci)
@@ -433,7 +446,7 @@ def func_stress_grid(
     for i, j in ti.ndrange((u[0], u[1]), (u[2], u[3])):
         func_stress_column(nu, q, cutoff_f, lanes, origin_x, origin_y, spacing, k_begin, k_end, depth_in,
                            load_xy_in, load_force_in, load_axis_in, load_half_in, m_along, m_across, n_loads,
-                           bb, cap, i, j, sigma_out, 0)
+                           bb, cap, 0, i, j, sigma_out)
 
 
 @ti.func
@@ -443,17 +456,17 @@ def func_stress_column(
     spacing: float, k_begin: ti.template(), k_end: ti.template(), depth_in: ti.template(),
     load_xy_in: ti.template(), load_force_in: ti.template(), load_axis_in: ti.template(),
     load_half_in: ti.template(), m_along: ti.template(), m_across: ti.template(), n_loads, bb, cap,
+    # The group's sub-point list, whose points are then the loads (static; 0 or None: none):
+    # a BinnedSubPoints is summed column by column (func_sum_binned):
+    sub_points: ti.template(),
     # The column:
     i, j,
     # Out:
     sigma_out: ti.template(),
-    # The group's sub-point list (static; 0 or None: none): a BinnedSubPoints is summed
-    # column by column, its points being the loads:
-    binned: ti.template(),
 ):
     """func_stress_grid's work on one column (i, j): its cells [k_begin, k_end), ``lanes`` at
     a time, for a caller's own loop over columns (kernels.terrain_update's fused fast update);
-    with ``binned``, over the points of the columns near (i, j) only (func_sum_binned)."""
+    with a binned ``sub_points``, over the points of the columns near (i, j) only."""
     x = origin_x + (i + 0.5) * spacing
     y = origin_y + (j + 0.5) * spacing
     ox = ti.max(0.0, ti.max(bb[0] - x, x - bb[1]))
@@ -465,8 +478,8 @@ def func_stress_column(
         z = ti.Vector([depth_in[i, j, min(k0 + lane, k_end - 1)] for lane in ti.static(range(lanes))])
         s = z * 0.0
         if n_loads > 0 and off2 <= (cutoff_f * z.max()) ** 2:
-            if ti.static(is_binned(binned)):
-                s = func_sum_binned(x, y, z, nu, q, binned, i, j)
+            if ti.static(is_binned(sub_points)):
+                s = func_sum_binned(x, y, z, nu, q, sub_points, i, j)
             else:
                 s = func_sum_footprints(x, y, z, nu, q, load_xy_in, load_force_in, load_axis_in, load_half_in,
                                         n_loads, m_along, m_across)

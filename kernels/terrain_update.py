@@ -313,7 +313,7 @@ def func_band_stress_column(terrain: ti.template(), b: ti.template(), i, j):
                                                                      b.count))
         ss.func_stress_column(g[0], g[1], g[2], g[3], ti.static(terrain.origin[0]), ti.static(terrain.origin[1]),
                               ti.static(terrain.dx), g[4], g[5], terrain.depth, xy, force, b.axis, b.half, m_along,
-                              m_across, count[None], bb, cap, i, j, terrain.sigma, b.sub_points[n])
+                              m_across, count[None], bb, cap, b.sub_points[n], i, j, terrain.sigma)
 
 
 @ti.func
@@ -419,10 +419,10 @@ def func_fast_columns(terrain: ti.template()):
         # by side in one cache line
         n_rows = ti.max(u[1] - u[0], 0)
         for m in range(sp.func_spread_range(n_rows)):
-            r = sp.func_spread_item(m, n_rows)
-            if r < n_rows:
+            row = sp.func_spread_item(m, n_rows)
+            if row < n_rows:
                 for j in range(u[2], u[3]):
-                    func_fast_column(terrain, u[0] + r, j)
+                    func_fast_column(terrain, u[0] + row, j)
     else:                       # a GPU thread per column
         for i, j in ti.ndrange((u[0], u[1]), (u[2], u[3])):
             func_fast_column(terrain, i, j)

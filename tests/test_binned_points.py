@@ -3,7 +3,7 @@
 The counting sort against NumPy (every point once, in column order, each column's run
 where bin_start says), and the binned sum against a float64 NumPy statement of the
 Froehlich-Cerruti sum over every point: equal to the points it keeps, and short of the
-full sum by no more than the points beyond BIN_REACH_DEPTHS depths carry.
+full sum by no more than the points beyond its reach (bin_reach_depths) carry.
 """
 import math
 
@@ -41,8 +41,9 @@ def test_binned_points_sort_by_column_and_sum_the_near_columns(ti64, nu):
     n = 700
     pts, forces = make_points(rng, n)
     depth = 0.0125
-    width = ks.bin_half_width(depth, DX)
-    assert width == 2                                    # 4 depths = 50 mm: the own column and 2 a side
+    width = ks.bin_half_width(depth, DX, nu)
+    # 3 depths at nu 6 (37.5 mm: the own column and 2 a side), 5.5 at nu 4 (69 mm: 3 a side)
+    assert width == {6.0: 2, 4.0: 3}[nu]
     sub = ks.BinnedSubPoints(n, 1, 1, (NX, NY), width)
     sub.xy.from_numpy(pts)
     sub.force.from_numpy(forces)
@@ -97,10 +98,10 @@ def test_binned_points_sort_by_column_and_sum_the_near_columns(ti64, nu):
         assert abs(full - got[m]) <= bound + 1e-9 * abs(full)
         fulls.append(full)
         bounds.append(bound)
-    # against the field's largest value, the fast update's contract's measure (2 %): under
-    # 4 depths' reach the points left out carry at most (1 + 16)^(-nu / 2) of a uniform
-    # load's stress, 3.5e-3 for nu 4 (kernels.subsoil_stress.BIN_REACH_DEPTHS)
-    assert max(bounds) <= 5e-3 * max(abs(f) for f in fulls)
+    # against the field's largest value, the fast update's contract's measure (2 %): beyond
+    # the reach the points of a uniform load carry kernels.subsoil_stress.BIN_TOLERANCE (1e-3)
+    # of its stress; this bound is of their absolute values, and the points are random
+    assert max(bounds) <= 3 * ks.BIN_TOLERANCE * max(abs(f) for f in fulls)
 
 
 def test_an_empty_binned_list_sums_to_zero(ti64):
@@ -117,3 +118,58 @@ def test_an_empty_binned_list_sums_to_zero(ti64):
 
     run()
     assert out[None] == 0.0
+
+
+@pytest.mark.parametrize("nu", [2.0, 3.0, 4.0, 6.0])
+def test_the_reach_leaves_out_the_tolerance_of_a_uniform_load_and_wide_reaches_are_not_binned(ti32, nu):
+    """Beyond f depths a uniform load's points carry (1 + f^2)^(-nu / 2) of a cell's stress:
+    the reach puts that at BIN_TOLERANCE for each nu (3 depths at nu 6, 31.6 at nu 2), and a
+    band's list is binned only where its cells' points span at most FAST_BIN_MAX_COLUMNS
+    columns (the main job's top cell, 12.5 mm deep on 20 mm columns)."""
+    from terratire.engine import terrain as tt
+
+    f = ks.bin_reach_depths(nu)
+    assert (1.0 + f * f) ** (-nu / 2.0) == pytest.approx(ks.BIN_TOLERANCE, rel=1e-12)
+    group = (nu, int(2 * nu), 1.0, 1, 0, 1, 3, 10)       # cell 0 of 25 mm cells, 3 x 10 points a load
+    lists, used = tt.sub_point_lists([group], 8, ((NX, NY, 20), DX, 0.025))
+    width = ks.bin_half_width(0.0125, DX, nu)
+    assert used == (True,)
+    assert isinstance(lists[0], ks.BinnedSubPoints) == (2 * width + 1 <= tt.FAST_BIN_MAX_COLUMNS)
+    assert isinstance(lists[0], ks.BinnedSubPoints) == (nu >= 4.0)
+
+
+def test_a_second_binning_reads_none_of_the_firsts_rows_and_points_off_the_grid_go_to_its_edge(ti64):
+    rng = np.random.default_rng(3)
+    sub = ks.BinnedSubPoints(400, 1, 1, (NX, NY), 1)
+    wide, f_wide = make_points(rng, 400)
+    narrow = np.column_stack([rng.uniform(-0.05, -0.01, 60), rng.uniform(-0.3, 0.3, 60)])   # rows 9-11, y off the grid
+    f_narrow = make_points(rng, 60)[1]
+    out = ti.field(ti.f64, (NX, NY))
+
+    @ti.kernel
+    def bin_and_sum(z: ti.f64):
+        ti.loop_config(serialize=True)
+        for _ in range(1):
+            ks.func_bin_points(ORIGIN[0], ORIGIN[1], DX, sub)
+        for i, j in out:
+            x = ORIGIN[0] + (i + 0.5) * DX
+            y = ORIGIN[1] + (j + 0.5) * DX
+            out[i, j] = ks.func_sum_binned(x, y, z, 6.0, 12, sub, i, j)
+
+    for pts, forces in ((wide, f_wide), (narrow, f_narrow)):
+        sub.xy.from_numpy(np.vstack([pts, np.zeros((400 - len(pts), 2))]))
+        sub.force.from_numpy(np.vstack([forces, np.zeros((400 - len(pts), 3))]))
+        sub.count[None] = len(pts)
+        bin_and_sum(0.01)
+    ci = np.clip(np.floor((narrow[:, 0] - ORIGIN[0]) / DX).astype(int), 0, NX - 1)
+    cj = np.clip(np.floor((narrow[:, 1] - ORIGIN[1]) / DX).astype(int), 0, NY - 1)
+    assert (sub.rows[0], sub.rows[1]) == (ci.min(), ci.max()) and ci.max() - ci.min() <= 3
+    assert set(cj[np.abs(narrow[:, 1]) > 0.16]) <= {0, NY - 1}              # off the grid: its edge columns
+    got = out.to_numpy()
+    for i in range(NX):
+        for j in range(NY):
+            near = (np.abs(ci - i) <= 1) & (np.abs(cj - j) <= 1)
+            x, y = ORIGIN[0] + (i + 0.5) * DX, ORIGIN[1] + (j + 0.5) * DX
+            want = froehlich_np(x, y, 0.01, 6.0, narrow[near], f_narrow[near])
+            assert got[i, j] == pytest.approx(want, rel=1e-9, abs=1e-9), (i, j)
+    assert np.count_nonzero(got) > 0 and np.all(got[:ci.min() - 1] == 0.0)  # the first binning's rows: not read
