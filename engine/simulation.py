@@ -47,23 +47,6 @@ DEFAULT_DT_FRACTION = 0.8
 CHECK_EVERY = 25
 
 
-@contextlib.contextmanager
-def frozen_gc():
-    """Python's cycle collector kept off the objects that exist when a run's loop starts.
-
-    Why: a run's loop allocates a few small objects per interval, so the collector runs
-    every few hundred intervals, and now and then it walks every object of the process
-    (taichi's, numpy's and the configuration's: 73k on the main job): measured on the main
-    job on two threads, the longest of 1920 intervals took 21.7 ms with the collector so and
-    3.3 ms frozen (2 ms is real time), and the mean 1 % less.  ``gc.freeze`` moves those
-    objects to a generation the collector never walks; garbage made during the loop is still
-    collected, and what was frozen goes back to the collector at the end."""
-    gc.collect()
-    gc.freeze()
-    try:
-        yield
-    finally:
-        gc.unfreeze()
 # "terrain": loads, stress and compaction in one launch (the run); separately when time_stages
 # wall time per part (WheelRun.stage_s): "interval" holds the intervals launched as one
 # (kernels.wheel_interval), the others the parts launched apart (the staged profile, a GPU)
@@ -152,6 +135,29 @@ def health_message(word: int, node: int, t: float, value: float, run: "WheelRun"
         what = f"the run diverged at t = {t:.4f} s: the soil's energy is not finite"
         cause = "check the soil's compression parameters"
     return f"{what}; {cause}"
+
+
+@contextlib.contextmanager
+def frozen_gc():
+    """Python's cycle collector kept off the objects that exist when a run's loop starts;
+    yields a function that freezes those made since (call it after the first interval,
+    whose compilation makes many).
+
+    Why: the loop allocates a few small objects per interval, so the collector runs every
+    few hundred intervals, and now and then it walks every object of the process (taichi's,
+    numpy's and the configuration's): a stall of several intervals in a loop meant to keep
+    up with real time (docs/performance.md, "Python's collector kept off the run's objects").
+    ``gc.freeze`` moves them to a generation the collector never walks; garbage made during
+    the loop is still collected.  At the end the frozen objects go back to the collector,
+    unless a caller had frozen some before (then what it froze stays frozen with them)."""
+    outer = gc.get_freeze_count() > 0
+    gc.collect()
+    gc.freeze()
+    try:
+        yield gc.freeze
+    finally:
+        if not outer:
+            gc.unfreeze()
 
 
 class WheelRun:
@@ -379,7 +385,7 @@ class WheelRun:
                 hook.write(self)
 
         try:
-            with defer if defer is not None else contextlib.nullcontext(), frozen_gc():
+            with defer if defer is not None else contextlib.nullcontext(), frozen_gc() as freeze_new_objects:
                 for p in range(start.pass_index, sc.passes):
                     resumed = p == start.pass_index and start.inside
                     if resumed:
@@ -404,6 +410,7 @@ class WheelRun:
                                 # offline cache): timed apart so the steady rate can be reported
                                 backend.sync()
                                 first_interval_s = time.perf_counter() - wall0
+                                freeze_new_objects()
                             count += 1
                             if count % CHECK_EVERY == 0:
                                 self.check_health()

@@ -118,10 +118,11 @@ def test_tests_compile_into_their_own_kernel_cache(repo, tmp_path, monkeypatch):
     assert Path(cfg.offline_cache_file_path) == tmp_path / "kernels"
 
 
-def test_the_run_loop_freezes_the_objects_it_starts_with_and_collects_its_own_garbage():
+def test_frozen_gc_freezes_what_exists_collects_new_garbage_and_keeps_a_callers_freeze():
     """engine.simulation.frozen_gc: inside, the process's existing objects sit in the frozen
-    generation (the collector does not walk them, which cost a 21.7 ms interval on the main
-    job), a reference cycle made inside is still collected, and at the end nothing stays frozen."""
+    generation, a reference cycle made inside is still collected, the function it yields
+    freezes the objects made since, and at the end nothing stays frozen, except what a
+    caller froze before it."""
     import gc
     import weakref
 
@@ -131,12 +132,61 @@ def test_the_run_loop_freezes_the_objects_it_starts_with_and_collects_its_own_ga
         pass
 
     assert gc.get_freeze_count() == 0
-    with frozen_gc():
-        assert gc.get_freeze_count() > 1000
+    with frozen_gc() as freeze_new:
+        before = gc.get_freeze_count()
+        assert before > 1000
         a, b = Node(), Node()
         a.other, b.other = b, a
         gone = weakref.ref(a)
         del a, b
         gc.collect()
         assert gone() is None
+        kept = [Node() for _ in range(50)]
+        freeze_new()
+        assert gc.get_freeze_count() >= before + 50
+    assert gc.get_freeze_count() == 0
+    gc.freeze()
+    try:
+        outer = gc.get_freeze_count()
+        with frozen_gc():
+            pass
+        assert gc.get_freeze_count() >= outer > 0
+    finally:
+        gc.unfreeze()
+    del kept
+
+
+def test_the_wheel_run_loop_runs_frozen_and_unfreezes_at_its_end_even_after_an_error(monkeypatch):
+    """WheelRun.run runs its intervals inside frozen_gc, the objects of its first interval
+    (compilation) frozen too, and an interval's error leaves nothing frozen."""
+    import gc
+
+    from terratire.engine import backend, simulation
+    from terratire.engine.config import load_scenario
+
+    small = ["passes=1", "phases.0.duration_s=0.02", "phases.1.duration_s=0.02", "terrain.spacing_m=0.05",
+             "terrain.cells_per_column=10", "snapshot_times_s=[]", "figures=false", "vtk=false",
+             "run.threads=1", "run.precision=f64"]
+    sc, _ = load_scenario("multipass_rigid", small)
+    backend.init("cpu", 1, "f64")
+    sim = simulation.WheelRun(sc)
+    counts = []
+    interval = sim.interval
+
+    def counting(*args):
+        counts.append(gc.get_freeze_count())
+        if len(counts) == 3 and sim.fail:
+            raise RuntimeError("a fault in interval 3")
+        return interval(*args)
+
+    sim.interval, sim.fail = counting, False
+    sim.run()
+    assert len(counts) >= 3 and all(c > 1000 for c in counts)
+    assert counts[1] > counts[0]                 # the first interval's new objects frozen after it
+    assert gc.get_freeze_count() == 0
+    sim.rewind(sc)
+    counts.clear()
+    sim.fail = True
+    with pytest.raises(RuntimeError, match="interval 3"):
+        sim.run()
     assert gc.get_freeze_count() == 0
