@@ -1,23 +1,23 @@
 """Whether the CPU's threads run as cores of their own or share one core's arithmetic units.
 
-Why: a second thread's gain on the main job moves between 1.2x and 1.9x from one run to
-the next on the 2-vCPU development VM, and the kernels are not the reason.  Measured with
-this probe (2026-12-24): the host runs the VM's two vCPUs now on two physical cores, now on
-the two hardware threads (SMT siblings) of one, and switches within seconds; the guest's
-``lscpu`` reads one thread per core either way.  Work that waits on its own results (a
-chain of dependent square roots, like the density law's logarithms and divisions or the
+Why: a second thread's gain on the main job can move from one run to the next for a reason
+outside the kernels.  A host may run a VM's vCPUs on separate physical cores or on the
+hardware threads (SMT siblings) of one, and switch between the two, while the guest's
+``lscpu`` reads one thread per core either way (docs/performance.md, "Two threads that are
+sometimes one core", for what the development VM does).  Work that waits on its own results
+(a chain of dependent square roots, like the density law's logarithms and divisions or the
 tire's recursions) leaves a core's units idle most of the time, so a sibling thread fills
-them: 2x either way.  Work that keeps the units busy (many independent SIMD multiply-adds,
-like the stress kernel's sums over loads) gains 2x on two cores and nothing on two
+them: 2x either way.  Work that keeps the units busy (independent multiply-adds, like the
+stress kernel's vectorised sums over loads) gains 2x on two cores and little on two
 siblings.
 
 Each kernel runs 1024 x threads independent elements (taichi 1.7.4 splits a CPU range-for
-statically, at least 512 iterations a thread: kernels.spread), so the ideal keeps its time
-per element-step halved: ``throughput``: six independent 8-lane multiply-add chains per
-element; ``latency``: one chain of dependent square roots.  Each round starts the backend
-anew at each thread count and takes the best of ``--repeats`` launches; the speed-up is
-over the same round's one-thread row.  Rounds near 1.0 for ``throughput`` at two threads
-while ``latency`` reads 2.0 are rounds on SMT siblings.
+statically, at least 512 iterations a thread: kernels.spread), so ideal scaling halves its
+time per element-step on two threads: ``throughput``: six independent chains of 8-element
+multiply-adds per element; ``latency``: one chain of dependent square roots.  Each round
+starts the backend anew at each thread count and takes the best of ``--repeats`` launches;
+the speed-up is over the same round's one-thread row.  A round near 1.0 for ``throughput``
+at two threads while ``latency`` reads 2.0 ran on SMT siblings.
 
     python -m terratire.perf.bench_cores [--threads 1 2] [--rounds 6] [--repeats 20]
 
@@ -27,7 +27,7 @@ Prints a table and writes perf/results/bench_cores.json (or --out).
 import argparse
 from pathlib import Path
 
-from .common import best_time, print_table, write_results
+from .common import best_time, positive_int, print_table, write_results
 
 ELEMENTS_PER_THREAD = 1024
 THROUGHPUT_STEPS = 4000        # multiply-add steps per element (x 6 chains x 8 lanes)
@@ -70,7 +70,7 @@ def measure(threads: int, repeats: int):
         kernel(n, steps)                               # compile
         backend.sync()
         best = best_time(lambda: kernel(n, steps), repeats=repeats)
-        # seconds per element: one thread's element count per thread, so ideal scaling keeps it
+        # per element-step: the elements grow with the threads, so ideal scaling halves it on two
         rows.append({"kernel": name, "threads": threads, "elements": n, "steps": steps, "s": best,
                      "ns_per_element_step": best / (n * steps) * 1e9})
     return rows
@@ -87,9 +87,9 @@ def speedups(rows):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
-    ap.add_argument("--rounds", type=int, default=6)
-    ap.add_argument("--repeats", type=int, default=20)
+    ap.add_argument("--threads", type=positive_int, nargs="+", default=[1, 2])
+    ap.add_argument("--rounds", type=positive_int, default=6)
+    ap.add_argument("--repeats", type=positive_int, default=20)
     ap.add_argument("--out", default=str(Path(__file__).parent / "results"))
     args = ap.parse_args(argv)
     rows = []
@@ -97,15 +97,17 @@ def main(argv=None):
         for t in args.threads:
             rows += [{"round": k, **r} for r in measure(t, args.repeats)]
     rows = speedups(rows)
+    rec = write_results(args.out, "cores", rows, {"rounds": args.rounds, "repeats": args.repeats})
     print_table(f"{'round':>5s} {'kernel':11s} {'threads':>7s} {'ms':>8s} {'ns/step':>8s} {'speed-up':>8s}",
                 [f"{r['round']:5d} {r['kernel']:11s} {r['threads']:7d} {r['s'] * 1e3:8.2f} "
                  f"{r['ns_per_element_step']:8.4f} {(r['speedup'] or float('nan')):8.2f}" for r in rows])
-    for t in args.threads:
-        if t > 1:
-            for name in ("throughput", "latency"):
-                ups = sorted(r["speedup"] for r in rows if r["threads"] == t and r["kernel"] == name)
+    for t in sorted(set(args.threads) - {1}):
+        for name in ("throughput", "latency"):
+            ups = sorted(r["speedup"] for r in rows if r["threads"] == t and r["kernel"] == name
+                         and r["speedup"] is not None)
+            if ups:
                 print(f"{name} on {t} threads, speed-up by round: {' '.join(f'{u:.2f}' for u in ups)}")
-    return write_results(args.out, "cores", rows, {"rounds": args.rounds, "repeats": args.repeats})
+    return rec
 
 
 if __name__ == "__main__":

@@ -129,5 +129,11 @@ def test_bench_cores_runs_its_kernels_on_one_thread(ti32, tmp_path):
 
     bench_cores.main(["--threads", "1", "--rounds", "1", "--repeats", "2", "--out", str(tmp_path)])
     rec = json.loads((tmp_path / "bench_cores.json").read_text())
-    assert {r["kernel"] for r in rec["rows"]} == {"throughput", "latency"}
-    assert all(r["s"] > 0.0 and r["speedup"] == 1.0 for r in rec["rows"])
+    assert sorted(r["kernel"] for r in rec["rows"]) == ["latency", "throughput"]
+    for r in rec["rows"]:
+        assert r["elements"] == bench_cores.ELEMENTS_PER_THREAD and r["steps"] > 0
+        assert r["ns_per_element_step"] == pytest.approx(r["s"] / (r["elements"] * r["steps"]) * 1e9)
+    # without a one-thread row there is no speed-up to give, and the results are still written
+    bench_cores.main(["--threads", "2", "--rounds", "1", "--repeats", "1", "--out", str(tmp_path / "two")])
+    rec = json.loads((tmp_path / "two" / "bench_cores.json").read_text())
+    assert len(rec["rows"]) == 2 and all(r["speedup"] is None and r["threads"] == 2 for r in rec["rows"])
