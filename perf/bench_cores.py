@@ -35,11 +35,20 @@ LATENCY_STEPS = 4000           # dependent square roots per element
 
 
 def measure(threads: int, repeats: int):
+    """Both kernels on a backend started anew on ``threads`` CPU threads (f32)."""
+    from ..engine import backend
+
+    backend.init("cpu", threads, "f32")
+    return probe(threads, repeats)
+
+
+def probe(threads: int, repeats: int, kernels=("throughput", "latency")):
+    """The named kernels timed on the CPU backend already started with ``threads`` threads
+    (perf.bench_rolling times the throughput kernel after each of its rows this way)."""
     import taichi as ti
 
     from ..engine import backend
 
-    backend.init("cpu", threads, "f32")
     n = ELEMENTS_PER_THREAD * max(threads, 1)
     out = ti.field(ti.f32, n)
 
@@ -67,6 +76,8 @@ def measure(threads: int, repeats: int):
 
     rows = []
     for name, kernel, steps in (("throughput", throughput, THROUGHPUT_STEPS), ("latency", latency, LATENCY_STEPS)):
+        if name not in kernels:
+            continue
         kernel(n, steps)                               # compile
         backend.sync()
         best = best_time(lambda: kernel(n, steps), repeats=repeats)

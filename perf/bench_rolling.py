@@ -30,6 +30,12 @@ time_stages).
                                            [--cases reference exact fast scm] [--no-contract]
                                            [--repeats 1]
 
+After each row on the CPU the throughput kernel of perf.bench_cores is timed at the row's
+thread count (``cores_probe_ns_per_element_step``); its speed-up over the one-thread row's,
+printed beside the rows' and kept in the JSON (``cores_probe_speedup``), says whether the
+threads then ran as cores of their own (about 2x) or as one core's two hardware threads
+(about 1x), which on the development VM changes within seconds.
+
 ``--repeats R`` measures every row R times, round after round, and reports each row's
 median round (median_rows): the development VM drifts by up to 2x within minutes, so a
 thread ratio from single rows minutes apart can read the drift (perf/ab_rolling times
@@ -41,6 +47,7 @@ import argparse
 import time
 from pathlib import Path
 
+from .bench_cores import probe
 from .common import positive_int, print_table, upper_middle, write_results
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "configs" / "scenarios"
@@ -163,7 +170,11 @@ def time_rolling(threads, precision, arch, seconds, overrides=(), case="referenc
     wall_staged = time.perf_counter() - t0
     sim = n * run.steps["terrain_dt"]
     stages = [k for k in run.stage_s if k not in ("terrain", "interval")]
+    # right after the row, whether the threads ran as cores of their own (perf.bench_cores):
+    # on the 2-vCPU VM the host switches between two cores and one core's two hardware threads
+    probe_ns = probe(threads, 5, ("throughput",))[0]["ns_per_element_step"] if arch == "cpu" else None
     return {"case": case, "threads": threads, "precision": precision, "arch": arch,
+            "cores_probe_ns_per_element_step": probe_ns,
             "update": run.terrain.update_mode if sc.coupling.terrain else None, "sim_s": sim, "wall_s": wall,
             "wall_per_sim": wall / sim, "staged_wall_per_sim": wall_staged / sim, "tire_dt_s": run.steps["dt"],
             "substeps_per_update": run.steps["n_sub"], "setup_s": setup, "first_interval_s": first,
@@ -183,6 +194,21 @@ def median_rows(samples):
             | {"wall_per_sim_samples": [r["wall_per_sim"] for r in group]} for group in groups.values()]
 
 
+def thread_ratios(rows, cases, precision):
+    """Per case with a one-thread row: each other thread count's speed-up over it, of the
+    rows' wall/sim and of their throughput probes (perf.bench_cores; a row without a probe,
+    off the CPU, has none)."""
+    speedups, probes = {}, {}
+    for c in cases:
+        mine = [r for r in rows if r["case"] == c and r["precision"] == precision]
+        by = {r["threads"]: r["wall_per_sim"] for r in mine}
+        if 1 in by and len(by) > 1:
+            speedups[c] = {th: by[1] / w for th, w in by.items() if th != 1}
+            probe_by = {r["threads"]: r.get("cores_probe_ns_per_element_step") for r in mine}
+            probes[c] = {th: probe_by[1] / v for th, v in probe_by.items() if th != 1 and v and probe_by[1]}
+    return speedups, probes
+
+
 def main(threads=(1, 2), precisions=("f32",), arch="cpu", seconds=2.0, out_dir=Path("perf/results"),
          cases=("reference", "exact", "fast", "scm"), with_contract=True, repeats=1):
     # repeats: the rows round after round (every case and thread count once a round), each
@@ -198,15 +224,15 @@ def main(threads=(1, 2), precisions=("f32",), arch="cpu", seconds=2.0, out_dir=P
                          f"{r['setup_s']:7.2f} {r['first_interval_s']:7.2f} {r['wall_per_sim']:8.2f} "
                          f"{r['staged_wall_per_sim']:8.2f} "
                          + " ".join(f"{r['stage_wall_per_sim'][s]:12.3f}" for s in stages) for r in rows])
-    speedups = {}
-    for c in cases:
-        by = {r["threads"]: r["wall_per_sim"] for r in rows if r["case"] == c and r["precision"] == precisions[0]}
-        if 1 in by and len(by) > 1:
-            speedups[c] = {th: by[1] / w for th, w in by.items() if th != 1}
-            print(f"{c}: " + ", ".join(f"{th} threads {s:.2f}x one" for th, s in speedups[c].items()))
+    speedups, probes = thread_ratios(rows, cases, precisions[0])
+    for c, by in speedups.items():
+        print(f"{c}: " + ", ".join(f"{th} threads {s:.2f}x one" + (
+            f" (throughput probe after the row: {probes[c][th]:.2f}x; ~1x: one core's two hardware threads)"
+            if th in probes[c] else "") for th, s in by.items()))
     if repeats > 1:
         print(f"(each row its median round of {repeats}; wall/sim of every round in the JSON)")
-    meta = {"scenarios": {c: CASES[c].name for c in cases}, "speedup_over_one_thread": speedups, "repeats": repeats}
+    meta = {"scenarios": {c: CASES[c].name for c in cases}, "speedup_over_one_thread": speedups,
+            "cores_probe_speedup": probes, "repeats": repeats}
     if with_contract:
         row = contract(max(threads), precisions[0], arch)
         meta["contract"] = row

@@ -137,3 +137,24 @@ def test_bench_cores_runs_its_kernels_on_one_thread(ti32, tmp_path):
     bench_cores.main(["--threads", "2", "--rounds", "1", "--repeats", "1", "--out", str(tmp_path / "two")])
     rec = json.loads((tmp_path / "two" / "bench_cores.json").read_text())
     assert len(rec["rows"]) == 2 and all(r["speedup"] is None and r["threads"] == 2 for r in rec["rows"])
+
+
+def test_bench_rolling_thread_ratios_of_wall_and_of_the_cores_probe():
+    """perf/bench_rolling.thread_ratios: per case the one-thread row over each other's, of
+    wall/sim and of the throughput probe timed after the row (none where a row has no probe,
+    or the case no one-thread row)."""
+    from terratire.perf.bench_rolling import thread_ratios
+
+    rows = [{"case": "reference", "precision": "f32", "threads": 1, "wall_per_sim": 0.6,
+             "cores_probe_ns_per_element_step": 0.5},
+            {"case": "reference", "precision": "f32", "threads": 2, "wall_per_sim": 0.4,
+             "cores_probe_ns_per_element_step": 0.5},
+            {"case": "fast", "precision": "f32", "threads": 1, "wall_per_sim": 0.2,
+             "cores_probe_ns_per_element_step": 0.5},
+            {"case": "fast", "precision": "f32", "threads": 2, "wall_per_sim": 0.1,
+             "cores_probe_ns_per_element_step": None},
+            {"case": "scm", "precision": "f32", "threads": 2, "wall_per_sim": 0.1,
+             "cores_probe_ns_per_element_step": 0.25}]
+    speedups, probes = thread_ratios(rows, ["reference", "fast", "scm"], "f32")
+    assert speedups == {"reference": {2: pytest.approx(1.5)}, "fast": {2: pytest.approx(2.0)}}
+    assert probes == {"reference": {2: pytest.approx(1.0)}, "fast": {}}
