@@ -45,8 +45,6 @@ DEFAULT_DT_FRACTION = 0.8
 # terrain intervals between reads of the error word (kernels.diagnostics ERROR_*), counted
 # over the whole run, and at the end of every phase: one 0-d copy per 25 intervals
 CHECK_EVERY = 25
-
-
 # "terrain": loads, stress and compaction in one launch (the run); separately when time_stages
 # wall time per part (WheelRun.stage_s): "interval" holds the intervals launched as one
 # (kernels.wheel_interval), the others the parts launched apart (the staged profile, a GPU)
@@ -360,7 +358,6 @@ class WheelRun:
         checkpoint once its wall-time period has elapsed; SIGINT and SIGTERM are then held
         back to the next safe point, and a run stopped early (a signal, an error) writes one
         more checkpoint of its last safe point, unless its error word is set."""
-
         from .checkpoint import DeferSignals, Position
 
         sc = self.sc

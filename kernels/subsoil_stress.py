@@ -177,8 +177,6 @@ class SubPointList:
     main job (whose top cell takes 3 x 10 points a load) ran 8-11 % faster than through the
     footprint kernel's unrolled points, for the same pairs (docs/performance.md)."""
 
-    binned = False
-
     def __init__(self, n_loads: int, m_along: int, m_across: int):
         self.m_along, self.m_across = int(m_along), int(m_across)
         self.xy, self.force = load_fields(max(1, int(n_loads) * self.m_along * self.m_across))
@@ -222,7 +220,6 @@ class BinnedSubPoints(SubPointList):
     ``sorted_xy``, ``sorted_force``: the points in column order (row after row, i then j);
     ``bin_start[i, j]``: the first sorted point of column (i, j), ``bin_start[i, ny]`` the
     end of row i; written for the rows ``rows[0] .. rows[1]`` that hold points."""
-    binned = True
 
     def __init__(self, n_loads: int, m_along: int, m_across: int, shape, half_width: int):
         super().__init__(n_loads, m_along, m_across)
@@ -238,7 +235,7 @@ class BinnedSubPoints(SubPointList):
 
 def is_binned(sub) -> bool:
     """Whether a stress group's list is a BinnedSubPoints (static, for the kernels)."""
-    return bool(getattr(sub, "binned", False))
+    return isinstance(sub, BinnedSubPoints)
 
 
 @ti.func
