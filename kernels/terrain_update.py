@@ -365,16 +365,14 @@ def func_fast_coarse_stress(terrain: ti.template()):
         n_items = 0
         for b in ti.static(terrain.bands):
             if ti.static(b.c > 1):
-                r = ss.func_coarse_nodes(b.sregion[None], b.c)
-                n_items += (r[1] - r[0]) * (1 if ti.static(per_row) else r[3] - r[2])
+                n_items += func_coarse_items(b, per_row)[1]
         for it in range(sp.func_spread_range(n_items)):
             t = sp.func_spread_item(it, n_items)
             first = 0                   # the index of the current band's first item
             for b in ti.static(terrain.bands):
                 if ti.static(b.c > 1):
-                    r = ss.func_coarse_nodes(b.sregion[None], b.c)
+                    r, n_b = func_coarse_items(b, per_row)
                     nj = r[3] - r[2]
-                    n_b = (r[1] - r[0]) * (1 if ti.static(per_row) else nj)
                     if first <= t < first + n_b:
                         ic, j0, j1 = r[0] + t - first, r[2], r[3]
                         if ti.static(not per_row):
@@ -392,6 +390,17 @@ def func_fast_coarse_stress(terrain: ti.template()):
                                                            b.z_first, b.h_level, b.n_levels, b.xy, b.force, n_loads,
                                                            bb, cap, ic, jc, b.coarse)
                     first += n_b
+
+
+@ti.func
+def func_coarse_items(b: ti.template(), per_row: ti.template()):
+    """Coarse band b's nodes around its stress region (kernels.subsoil_stress.func_coarse_nodes)
+    and their count as func_fast_coarse_stress' items: rows of nodes (``per_row``) or nodes."""
+    r = ss.func_coarse_nodes(b.sregion[None], b.c)
+    n = r[1] - r[0]
+    if ti.static(not per_row):
+        n *= r[3] - r[2]
+    return r, n
 
 
 @ti.func
