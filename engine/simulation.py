@@ -162,17 +162,20 @@ class WheelRun:
     """Tire + terrain + contact of a ``kind: wheel`` scenario, stepped phase by phase."""
 
     def __init__(self, sc: WheelScenario, source: str = "<scenario>", quiet: bool = True,
-                 step_kernel: str = "auto", time_stages: bool = False, launch: str = "auto"):
+                 step_kernel: str = "auto", time_stages: bool = False, launch: str = "auto",
+                 pipeline: bool = True):
         """``time_stages``: launch the loads, stress and compaction separately and wait for
         each stage, so that ``stage_s`` splits the time (the profile of perf.bench_rolling);
         otherwise an interval is one or two launches (``launch``, INTERVAL_LAUNCHES) and
         nothing waits (kernels.wheel_interval; on a GPU three, tire, terrain and row, which
-        return before they finish)."""
+        return before they finish).  ``pipeline``: :meth:`run` takes each interval's soil
+        beside the next interval's tire where that is safe (:attr:`pipelined`)."""
         self.info = backend.ensure()
         self.launch = interval_launch(launch, self.info.cfg_optimization)
         # the interval's launch, past taichi's per-call template lookup (backend.PreparedLaunch)
         self._launch_interval = backend.PreparedLaunch(kw.kernel_wheel_interval)
         self._launch_terrain_interval = backend.PreparedLaunch(kw.kernel_terrain_interval)
+        self._launch_pipelined = backend.PreparedLaunch(kw.kernel_wheel_interval_pipelined)
         self.time_stages = bool(time_stages)
         self.sc = sc
         self.steps = tire_time_step(sc, source)
@@ -211,6 +214,23 @@ class WheelRun:
         self.heading = ti.Matrix.field(3, 3, float, ())
         self._heading_of = None            # the driver set the heading field was written for
         self.zero_totals = ti.Vector.field(4, float, ())
+        # the row's tire half between the two halves of the pipelined interval's row
+        self.row_stage = ti.Vector.field(kd.ROW_STAGE, float, ())
+        # The pipelined interval (kernels.wheel_interval.kernel_wheel_interval_pipelined):
+        # interval n's soil and row beside interval n + 1's tire, in one launch.  Only where
+        # the tire reads nothing the column task writes: the fast update on the CPU in one
+        # launch, with the contact on the berms (Bekker, one soil) or on its own surface,
+        # not on the grid's surface (the penalty law, one soil).
+        self.pipelined = bool(pipeline and sc.coupling.terrain and self.launch == "one" and not time_stages
+                              and not self.tire.block_step and self.terrain.fft is None and self.terrain.bands
+                              and surface is not self.terrain.surface)
+        # 1 once the pipelined interval's tire met a berm its soil had just changed: from then
+        # on the run's tire runs after the soil (kernels.wheel_interval.func_flag_fresh_berms)
+        self.serial_tire = ti.field(ti.i32, ())
+        # the time at the end of the interval whose soil and row are pending (None: none is)
+        self._pending_t: Optional[float] = None
+        self._pipelined_launches = 0
+        self._first_sim_s: Optional[float] = None       # sim time of run()'s first, compiling, part
         n_rows = self.rows_per_pass() * sc.passes
         self.recorder = Recorder(WHEEL_COLUMNS, chunk=max(1, min(2048, n_rows)))
         self.t = 0.0
@@ -281,7 +301,9 @@ class WheelRun:
 
     def interval(self, pass_index: int, drv) -> None:
         """One terrain interval: tire sub-steps with contact, loads, terrain, diagnostics;
-        one launch where it can be (kernels.wheel_interval), else one per part."""
+        one launch where it can be (kernels.wheel_interval), else one per part.  A pending
+        interval (:meth:`pipelined_interval`) is finished first."""
+        self.drain(pass_index, drv)
         sc, st, tr = self.sc, self.steps, self.terrain
         n_nodes, cap = self.tire.pos.shape[0], sc.coupling.cap_at_contact_pressure
         if self._heading_of is not drv:
@@ -305,12 +327,73 @@ class WheelRun:
                     self.contact.law, tr, *checks)
         self.recorder.advance()
 
-    def _row_args(self, pass_index: int, drv) -> Tuple[tuple, tuple]:
+    def pipelined_interval(self, pass_index: int, drv) -> None:
+        """One terrain interval as :meth:`run` takes it: where the run is :attr:`pipelined`,
+        this interval's tire sub-steps in one launch with the soil and the row of the
+        interval before (kernels.wheel_interval.kernel_wheel_interval_pipelined), whose
+        soil was pending; this interval's soil is then pending until the next call or
+        :meth:`drain`.  The first interval after a drain is the tire's alone.  Elsewhere
+        :meth:`interval`.
+
+        What it changes: the tire of interval n + 1 reads the berms as interval n - 1 left
+        them (2 ms late); rows, fields and totals are otherwise those of the interval they
+        belong to, and the soil is the same bit for bit on any number of threads.  Once a
+        tire node comes near a berm the soil has just changed (a cornering wheel riding
+        onto its own berm), the kernel runs the tire after the soil for the rest of the run:
+        :attr:`tire_after_soil` (tests/test_pipelined_interval.py)."""
+        if not self.pipelined or self.time_stages:
+            self.interval(pass_index, drv)
+            return
+        st = self.steps
+        if self._heading_of is not drv:
+            self.heading[None] = heading_frame(drv).tolist()
+            self._heading_of = drv
+        t0 = time.perf_counter()
+        if self._pending_t is None:
+            self.tire.step(st["n_sub"], st["dt"])
+        else:
+            self._launch_pending(pass_index, drv, st["n_sub"])
+        self.stage_s["interval"] += time.perf_counter() - t0
+        self.t += st["terrain_dt"]
+        self._pending_t = self.t
+
+    @property
+    def tire_after_soil(self) -> bool:
+        """Whether the pipelined interval has fallen back to the plain order (its tire after
+        the soil) since the run began: a host copy, for reports and tests."""
+        return bool(self.serial_tire[None])
+
+    def drain(self, pass_index: int, drv) -> None:
+        """The pending interval's soil and row (:meth:`pipelined_interval`), the tire held:
+        at the end of every phase, and before a plain :meth:`interval`."""
+        if self._pending_t is None:
+            return
+        t0 = time.perf_counter()
+        self._launch_pending(pass_index, drv, 0)
+        self.stage_s["interval"] += time.perf_counter() - t0
+        self._pending_t = None
+
+    def _launch_pending(self, pass_index: int, drv, n_sub: int) -> None:
+        """The pipelined launch: the pending interval's soil and row beside ``n_sub`` sub-steps
+        of the tire (0: none, a drain)."""
+        sc, st, tr = self.sc, self.steps, self.terrain
+        update = tr.update_plan(st["terrain_dt"], self.contact)
+        if update != "fast":
+            raise RuntimeError(f"the pipelined interval needs the fast update, not {update!r}")
+        row, checks = self._row_args(pass_index, drv, self._pending_t)
+        self._launch_pipelined(*self.tire.substep_args(n_sub, st["dt"]), tr, int(self.tire.pos.shape[0]),
+                               bool(sc.coupling.cap_at_contact_pressure), float(st["terrain_dt"]), *row, *checks,
+                               self.row_stage, self.serial_tire)
+        self._pipelined_launches += 1
+        self.recorder.advance()
+
+    def _row_args(self, pass_index: int, drv, t: Optional[float] = None) -> Tuple[tuple, tuple]:
         """The row kernel's arguments (kernels.diagnostics.func_record_wheel) before the tire,
-        contact and terrain blocks, and after them, for the interval that ends at self.t."""
+        contact and terrain blocks, and after them, for the interval that ends at ``t``
+        (default self.t)."""
         sc, tr = self.sc, self.terrain
-        row = (self.recorder.row, self.t, pass_index, rolling_radius(drv, sc.tire), sc.tire.unloaded_radius_m + 0.1,
-               0.5 * sc.tire.width_m, self.heading)
+        row = (self.recorder.row, self.t if t is None else t, pass_index, rolling_radius(drv, sc.tire),
+               sc.tire.unloaded_radius_m + 0.1, 0.5 * sc.tire.width_m, self.heading)
         checks = (tr.totals if sc.coupling.terrain else self.zero_totals, self.one_soil, self.grid_box, tr.base_z,
                   sc.tire.unloaded_radius_m, self.surface_work, self.health, self.recorder.buffer)
         return row, checks
@@ -371,6 +454,7 @@ class WheelRun:
         first_interval_s = start.first_interval_s
         pass_ends = list(start.pass_ends)
         count = start.count
+        first_intervals = 0                 # intervals in the first, compiling, part
         self._at = start if hook is not None else None        # the last safe point (None: between them)
         defer = DeferSignals() if hook is not None else None
 
@@ -401,12 +485,15 @@ class WheelRun:
                         n_intervals = max(1, int(round(ph.duration_s / self.steps["terrain_dt"])))
                         for n in range(start.interval if within else 0, n_intervals):
                             self._at = None
-                            self.interval(p, ph.drivers)
-                            if first_interval_s is None:
+                            self.pipelined_interval(p, ph.drivers)
+                            first_intervals += 1
+                            if first_interval_s is None and (not self.pipelined or self._pipelined_launches):
                                 # the first interval compiles every kernel (or loads it from Taichi's
-                                # offline cache): timed apart so the steady rate can be reported
+                                # offline cache; pipelined, the first two): timed apart so the steady
+                                # rate can be reported
                                 backend.sync()
                                 first_interval_s = time.perf_counter() - wall0
+                                self._first_sim_s = first_intervals * self.steps["terrain_dt"]
                                 freeze_new_objects()
                             count += 1
                             if count % CHECK_EVERY == 0:
@@ -419,6 +506,7 @@ class WheelRun:
                             if hook is not None:
                                 safe_point(Position(p, k, n + 1, True, t_pass, list(snaps), count, list(pass_ends),
                                                     time.perf_counter() - wall0, first_interval_s))
+                        self.drain(p, ph.drivers)           # the phase's last soil and row
                         self.check_health()                 # every phase, however short
                     self._at = None
                     snaps = sorted(sc.snapshot_times_s)
@@ -440,7 +528,8 @@ class WheelRun:
         progress.close()
         table = self.recorder.table()
         return {"timeseries": table, "pass_ends": pass_ends, "sim_time_s": self.t, "wall_time_s": wall,
-                "first_interval": (first_interval_s, self.steps["terrain_dt"]), "stage_s": dict(self.stage_s)}
+                "first_interval": (first_interval_s, self._first_sim_s or self.steps["terrain_dt"]),
+                "stage_s": dict(self.stage_s)}
 
     # ------------------------------------------------------------------ checkpoints (engine.checkpoint)
     def state_fields(self) -> Dict[str, "ti.Field"]:
@@ -593,6 +682,11 @@ class WheelRun:
         self.heading.fill(0.0)
         self._heading_of = None
         self.zero_totals.fill(0.0)
+        self.row_stage.fill(0.0)
+        self.serial_tire.fill(0)
+        self._pending_t = None
+        self._pipelined_launches = 0
+        self._first_sim_s = None
         # the recorder: empty; its buffer (a kernel argument) kept when it is large enough
         chunk = max(1, min(2048, self.rows_per_pass() * sc.passes))
         if chunk <= self.recorder.chunk:

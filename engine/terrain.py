@@ -366,6 +366,11 @@ class Terrain(backend.StateBlock):
         self.displacement_work = ti.field(float, (nx, ny))      # J per column
         self.surface_offset = ti.field(float, (nx, ny))    # berm - displaced: surface above the cells
         self.berm_from = ti.Vector.field(2, ti.i32, (nx, ny))
+        # the contact memory the pipelined interval's flow reads, and the berms its tire
+        # read: copies taken before the next interval's tire moves on
+        # (kernels.terrain_update.func_copy_flow_memory)
+        self.flow_memory = ti.field(float, (nx, ny)) if self.displaces else None
+        self.flow_berm = ti.field(float, (nx, ny)) if self.displaces else None
         # displaced, berm, off-grid volume, m^3, per line along the track (one task each, so
         # that two threads give the same bits: kernels.soil_flow.func_displace)
         self.flow = ti.Vector.field(3, float, (nx, ny)[1 - self.berm_axis])
@@ -465,6 +470,9 @@ class Terrain(backend.StateBlock):
         nx, ny, nz = self.shape
         self.bands = self._make_bands(centre_depths, FAST_REFERENCE_DT_S)
         self.band_height = ti.field(float, (nx, ny, len(self.bands)))
+        # the due bands' work on each row of columns of this update, BAND_WORK entries a
+        # band (kernels.terrain_update.func_fast_band_sums)
+        self.band_work = ti.Vector.field(ku.BAND_WORK * len(self.bands), float, nx)
         self.band_of_k = ti.field(ti.i32, nz)
         self.band_of_k.from_numpy(np.array([next(b for b, band in enumerate(self.bands) if band.k0 <= k < band.k1)
                                             for k in range(nz)], dtype=np.int32))
@@ -477,6 +485,9 @@ class Terrain(backend.StateBlock):
         # the one-soil flow ran (flow_region); the surface is rebuilt on their union
         self.surf_region = ti.Vector.field(4, ti.i32, 2)
         self.flow_region = ti.Vector.field(4, ti.i32, 2)
+        # rows of func_fast_columns' region taken so far by the pipelined interval's workers
+        # (kernels.wheel_interval: work shared through an atomic counter)
+        self.rows_taken = ti.field(ti.i32, ())
         self.fast_load_change = float(FAST_LOAD_CHANGE)
 
     def _ensure_bands(self, dt: float) -> None:

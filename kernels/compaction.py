@@ -286,7 +286,7 @@ def func_compact_band_column(
     sigma_io: ti.template(), rho_io: ti.template(), rho_p_io: ti.template(), yield_io: ti.template(),
     sigma_prev_io: ti.template(), sigma_peak_io: ti.template(), energy_io: ti.template(),
     energy_plastic_io: ti.template(), band_height_io: ti.template(),
-    power_out: ti.template(), depth_out: ti.template(), totals_io: ti.template(), power_io: ti.template(),
+    power_out: ti.template(), depth_out: ti.template(),
     # The column:
     i, j,
 ):
@@ -299,8 +299,13 @@ def func_compact_band_column(
     ``c > 1`` the band's stress is first interpolated from its coarse nodes
     (kernels.subsoil_stress.func_interpolate) where the column lies in ``su``, a cell
     beyond its own reach (``cutoff_in[k]`` x depth from the box) set to zero, as the
-    direct sums do.  Adds the band's work to ``totals_io`` (this update, total, plastic,
-    power) and its power to ``power_io``."""
+    direct sums do.  Returns the band's work on the column over its interval (J: total,
+    plastic) and its power (W), which the caller sums (kernels.terrain_update.func_fast_band_sums).
+
+    Why returned, not added to the totals here: in a parallel task an add to a 0-d field is
+    an atomic compare-and-swap loop, one per active column and band, all on one cache line
+    that the other threads' tasks (and the tire's 0-d state, which taichi lays out beside
+    it) also use: the line moved between the cores for every column."""
     inv_dt = 1.0 / dt
     if ti.static(c > 1):
         if su[0] <= i < su[1] and su[2] <= j < su[3]:
@@ -317,6 +322,7 @@ def func_compact_band_column(
     for k in range(k_begin, k_end):
         if sigma_io[i, j, k] > 0.0 or sigma_prev_io[i, j, k] > 0.0:
             active = True
+    work = ti.Vector([0.0, 0.0, 0.0])
     if active:
         top = 0.0
         for b in ti.static(range(band)):
@@ -335,11 +341,11 @@ def func_compact_band_column(
             depth_out[i, j, k] = top + col + 0.5 * h
             col += h
         band_height_io[i, j, band] = col
-        totals_io[None] += ti.Vector([step_e, step_e, step_p, step_e * inv_dt])
-        power_io[None] += step_e * inv_dt
+        work = ti.Vector([step_e, step_p, step_e * inv_dt])
     else:
         for k in range(k_begin, k_end):
             power_out[i, j, k] = 0.0
+    return work
 
 
 @ti.func

@@ -358,7 +358,7 @@ def func_soil_force(n: ti.i32, p, v, q, Ec, Ey, Er, dt, soil: ti.template(), law
     # 246.7 against 242.6 N at 40 and 10 mm on the LTX, 655 against 634 N on the rigid
     # wheel at 20 and 5 mm; with the reset they agree within 0.4 %.)
     if sigma > 0.0:
-        soil.shear_disp[n] += dt * ti.Vector([v.dot(Ec), v.dot(Ey)])
+        soil.shear_disp[n] = soil.shear_disp[n] + dt * ti.Vector([v.dot(Ec), v.dot(Ey)])
     else:
         soil.shear_disp[n] = ti.Vector([0.0, 0.0])
     f = ti.Vector([0.0, 0.0, 0.0])
@@ -382,15 +382,15 @@ def func_soil_force(n: ti.i32, p, v, q, Ec, Ey, Er, dt, soil: ti.template(), law
         # it rises along the unloading line (kernels.diagnostics sums it per interval)
         power = sigma * area * Er.dot(v)
         if power > 0.0:
-            soil.normal_work[n][0] += power * dt
+            soil.normal_work[n][0] = soil.normal_work[n][0] + power * dt
         else:
-            soil.normal_work[n][1] -= power * dt
+            soil.normal_work[n][1] = soil.normal_work[n][1] - power * dt
         # the reaction loads the soil at the node's surface point
-        soil.acc_force[n] += -f
+        soil.acc_force[n] = soil.acc_force[n] - f
         w = ti.abs(f[2]) + 1e-30
-        soil.acc_xy[n] += w * ti.Vector([p[0], p[1]])
-        soil.acc_dir[n] += w * ti.Vector([Ec[0], Ec[1]])     # the tread's horizontal direction
-        soil.acc_weight[n] += w
+        soil.acc_xy[n] = soil.acc_xy[n] + w * ti.Vector([p[0], p[1]])
+        soil.acc_dir[n] = soil.acc_dir[n] + w * ti.Vector([Ec[0], Ec[1]])     # the tread's horizontal direction
+        soil.acc_weight[n] = soil.acc_weight[n] + w
         if ti.static(nodes_parallel):
             ti.atomic_max(soil.acc_pressure_max[None], sigma)
         else:

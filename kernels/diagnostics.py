@@ -146,86 +146,123 @@ def func_record_wheel(
     of Python per launch).
 
     Health: the ERROR_* bits found in this interval's state go into ``health_io`` (a serial
-    pass over values this kernel reads anyway: no extra launch, no copy)."""
+    pass over values this kernel reads anyway: no extra launch, no copy).
+
+    A serial task of the row's two halves, the tire's (func_wheel_row_tire) and the soil's
+    (func_wheel_row_soil); kernels.wheel_interval's pipelined interval runs them apart."""
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        vals = func_wheel_row_tire(t, pass_index, r_e, heading_in, rigid, tire, soil, grid_box, grid_bottom,
+                                   buried_depth, health_io)
+        func_wheel_row_soil(vals, row, t, rut_offset, half_width, soil, law, terrain, totals_in, grid_rut,
+                            surface_work_io, health_io, buffer_out)
+
+
+# the row's values as func_wheel_row_tire hands them to func_wheel_row_soil: WHEEL_COLUMNS,
+# then the axle's y (where the soil's half reads the rut)
+ROW_STAGE = len(WHEEL_COLUMNS) + 1
+SOIL_COLUMNS = tuple(WHEEL_COLUMNS.index(c) for c in ("rut_depth_m", "soil_energy_j", "soil_power_w",
+                                                       "surface_work_j"))
+
+
+@ti.func
+def func_wheel_row_tire(t, pass_index, r_e, heading_in: ti.template(), rigid: ti.template(), tire: ti.template(),
+                        soil: ti.template(), grid_box: ti.template(), grid_bottom, buried_depth,
+                        health_io: ti.template()):
+    """The row's values from the tire and its contact (func_record_wheel; the soil's columns
+    SOIL_COLUMNS left 0), ROW_STAGE long; its checks into ``health_io``.  Also takes the
+    contact's normal work since the last row into its totals."""
     nm, n_nodes = ti.static(tire.nm_kernel, tire.pos.shape[0])
     X, V, W, drive_frame, pos, f_contact = ti.static(tire.X, tire.V, tire.W, tire.drive_frame, tire.pos,
                                                      tire.f_contact)
+    heading = heading_in[None]
+    Xs, Vs, Ws = X[None], V[None], W[None]
+    for c in ti.static(range(3)):
+        if func_absurd(Xs[c]) or func_absurd(Vs[c]) or func_absurd(Ws[c]):
+            func_flag(health_io, ERROR_NOT_FINITE, -1, t, Xs[c] + Vs[c] + Ws[c])
+    if Xs[0] < grid_box[None][0] or Xs[0] > grid_box[None][1] or Xs[1] < grid_box[None][2] or \
+            Xs[1] > grid_box[None][3]:
+        func_flag(health_io, ERROR_OFF_GRID, -1, t, Xs[0])
+    spin = ti.Vector([drive_frame[None][0, 1], drive_frame[None][1, 1], drive_frame[None][2, 1]])
+    F = ti.Vector([0.0, 0.0, 0.0])
+    M = ti.Vector([0.0, 0.0, 0.0])
+    sink = ti.Vector([0.0, 0.0, 0.0])
+    n_contact = 0
+    p_max = 0.0
+    for n in range(n_nodes):
+        soil.normal_work_total[None] += soil.normal_work[n]
+        soil.normal_work[n] = ti.Vector([0.0, 0.0])
+        f = f_contact[n]
+        F += f
+        M += (pos[n] - Xs).cross(f)
+        plane = n // nm
+        if ti.static(rigid):
+            plane = 2
+        sink[plane] = ti.max(sink[plane], -pos[n][2])
+        z = pos[n][2]
+        if func_absurd(z) or func_absurd(pos[n][0]) or func_absurd(pos[n][1]):
+            func_flag(health_io, ERROR_NOT_FINITE, n, t, z)
+        elif z < grid_bottom:
+            func_flag(health_io, ERROR_BELOW_GRID, n, t, z)
+        elif -z > buried_depth:
+            func_flag(health_io, ERROR_BURIED, n, t, z)
+        if soil.pressure[n] > 0.0:
+            n_contact += 1
+            p_max = ti.max(p_max, soil.pressure[n])
+    if ti.static(rigid):
+        sink[0] = sink[2]
+        sink[1] = sink[2]
+    Fh = heading.transpose() @ F
+    Mh = heading.transpose() @ M
+    hx = ti.Vector([heading[0, 0], heading[1, 0], heading[2, 0]])
+    hy = ti.Vector([heading[0, 1], heading[1, 1], heading[2, 1]])
+    vx = Vs.dot(hx)
+    vy = Vs.dot(hy)
+    omega = Ws.dot(spin)
+    slip = func_slip_ratio(omega, r_e, vx)
+    return ti.Vector([t, ti.cast(pass_index, float), Xs[0], vx, omega, slip,
+                      ti.atan2(vy, ti.max(ti.abs(vx), 1e-12)) * 180.0 / 3.141592653589793,
+                      Fh[0], Fh[1], Fh[2], Mh[0], -M.dot(spin), Mh[2], sink[0], sink[1], sink[2],
+                      0.0, 0.0, 0.0, 0.0,
+                      ti.cast(n_contact, float), p_max, soil.normal_work_total[None][0],
+                      soil.normal_work_total[None][1], Xs[1]])
+
+
+@ti.func
+def func_wheel_row_soil(vals, row, t, rut_offset, half_width, soil: ti.template(), law: ti.template(),
+                        terrain: ti.template(), totals_in: ti.template(), grid_rut: ti.template(),
+                        surface_work_io: ti.template(), health_io: ti.template(), buffer_out: ti.template()):
+    """The row's soil columns (SOIL_COLUMNS) into ``vals`` (func_wheel_row_tire's), the
+    loads' surface work, and the row into ``buffer_out[row]``."""
     load_xy_in, load_force_in, load_count_in, surface_change_in = ti.static(
         terrain.load_xy, terrain.load_force, terrain.load_count, terrain.surface_change)
-    ti.loop_config(serialize=True)
-    for _ in range(1):
-        heading = heading_in[None]
-        Xs, Vs, Ws = X[None], V[None], W[None]
-        for c in ti.static(range(3)):
-            if func_absurd(Xs[c]) or func_absurd(Vs[c]) or func_absurd(Ws[c]):
-                func_flag(health_io, ERROR_NOT_FINITE, -1, t, Xs[c] + Vs[c] + Ws[c])
-        if Xs[0] < grid_box[None][0] or Xs[0] > grid_box[None][1] or Xs[1] < grid_box[None][2] or \
-                Xs[1] > grid_box[None][3]:
-            func_flag(health_io, ERROR_OFF_GRID, -1, t, Xs[0])
-        spin = ti.Vector([drive_frame[None][0, 1], drive_frame[None][1, 1], drive_frame[None][2, 1]])
-        F = ti.Vector([0.0, 0.0, 0.0])
-        M = ti.Vector([0.0, 0.0, 0.0])
-        sink = ti.Vector([0.0, 0.0, 0.0])
-        n_contact = 0
-        p_max = 0.0
-        for n in range(n_nodes):
-            soil.normal_work_total[None] += soil.normal_work[n]
-            soil.normal_work[n] = ti.Vector([0.0, 0.0])
-            f = f_contact[n]
-            F += f
-            M += (pos[n] - Xs).cross(f)
-            plane = n // nm
-            if ti.static(rigid):
-                plane = 2
-            sink[plane] = ti.max(sink[plane], -pos[n][2])
-            z = pos[n][2]
-            if func_absurd(z) or func_absurd(pos[n][0]) or func_absurd(pos[n][1]):
-                func_flag(health_io, ERROR_NOT_FINITE, n, t, z)
-            elif z < grid_bottom:
-                func_flag(health_io, ERROR_BELOW_GRID, n, t, z)
-            elif -z > buried_depth:
-                func_flag(health_io, ERROR_BURIED, n, t, z)
-            if soil.pressure[n] > 0.0:
-                n_contact += 1
-                p_max = ti.max(p_max, soil.pressure[n])
-        if ti.static(rigid):
-            sink[0] = sink[2]
-            sink[1] = sink[2]
-        Fh = heading.transpose() @ F
-        Mh = heading.transpose() @ M
-        hx = ti.Vector([heading[0, 0], heading[1, 0], heading[2, 0]])
-        hy = ti.Vector([heading[0, 1], heading[1, 1], heading[2, 1]])
-        vx = Vs.dot(hx)
-        vy = Vs.dot(hy)
-        omega = Ws.dot(spin)
-        slip = func_slip_ratio(omega, r_e, vx)
-        # rut: mean over the wheel's width of the column rut a fixed distance behind the axle
-        prm = soil.prm[None]
-        nx, ny = soil.lowest.shape[0], soil.lowest.shape[1]
-        for k in range(load_count_in[None]):
-            ci, cj, inside = ct.func_column(load_xy_in[k][0], load_xy_in[k][1], prm, nx, ny)
-            if inside:
-                surface_work_io[None] += load_force_in[k][2] * surface_change_in[ci, cj]
-        rut_sum = 0.0
-        rut_n = 0
-        i = ti.cast(ti.floor((Xs[0] - rut_offset - prm.origin[0]) / prm.dx), ti.i32)
-        for j in range(ny):
-            yc = prm.origin[1] + (j + 0.5) * prm.dx
-            if 0 <= i < nx and ti.abs(yc - Xs[1]) <= half_width:
-                if ti.static(grid_rut):      # one soil: the grid's surface is the rut
-                    rut_sum += -terrain.surface[i, j]
-                else:
-                    rut_sum += -soil.surface[i, j] + func_bekker_rut(soil.surface[i, j], soil.lowest[i, j], prm.k,
-                                                                     prm.n, prm.k0, prm.a_u, prm.plastic, law)
-                rut_n += 1
-        tot = totals_in[None]
-        if func_absurd(tot[1] * 1e-12):            # J: only NaN and inf are absurd here
-            func_flag(health_io, ERROR_SOIL_NOT_FINITE, -1, t, tot[1])
-        vals = ti.Vector([t, ti.cast(pass_index, float), Xs[0], vx, omega, slip,
-                          ti.atan2(vy, ti.max(ti.abs(vx), 1e-12)) * 180.0 / 3.141592653589793,
-                          Fh[0], Fh[1], Fh[2], Mh[0], -M.dot(spin), Mh[2], sink[0], sink[1], sink[2],
-                          rut_sum / ti.max(1, rut_n), tot[1], tot[3], surface_work_io[None],
-                          ti.cast(n_contact, float), p_max, soil.normal_work_total[None][0],
-                          soil.normal_work_total[None][1]])
-        for c in ti.static(range(len(WHEEL_COLUMNS))):
-            buffer_out[row, c] = vals[c]
+    # rut: mean over the wheel's width of the column rut a fixed distance behind the axle
+    prm = soil.prm[None]
+    nx, ny = soil.lowest.shape[0], soil.lowest.shape[1]
+    for k in range(load_count_in[None]):
+        ci, cj, inside = ct.func_column(load_xy_in[k][0], load_xy_in[k][1], prm, nx, ny)
+        if inside:
+            surface_work_io[None] += load_force_in[k][2] * surface_change_in[ci, cj]
+    rut_sum = 0.0
+    rut_n = 0
+    x_axle, y_axle = vals[2], vals[ROW_STAGE - 1]
+    i = ti.cast(ti.floor((x_axle - rut_offset - prm.origin[0]) / prm.dx), ti.i32)
+    for j in range(ny):
+        yc = prm.origin[1] + (j + 0.5) * prm.dx
+        if 0 <= i < nx and ti.abs(yc - y_axle) <= half_width:
+            if ti.static(grid_rut):      # one soil: the grid's surface is the rut
+                rut_sum += -terrain.surface[i, j]
+            else:
+                rut_sum += -soil.surface[i, j] + func_bekker_rut(soil.surface[i, j], soil.lowest[i, j], prm.k,
+                                                                 prm.n, prm.k0, prm.a_u, prm.plastic, law)
+            rut_n += 1
+    tot = totals_in[None]
+    if func_absurd(tot[1] * 1e-12):            # J: only NaN and inf are absurd here
+        func_flag(health_io, ERROR_SOIL_NOT_FINITE, -1, t, tot[1])
+    out = vals
+    out[SOIL_COLUMNS[0]] = rut_sum / ti.max(1, rut_n)
+    out[SOIL_COLUMNS[1]] = tot[1]
+    out[SOIL_COLUMNS[2]] = tot[3]
+    out[SOIL_COLUMNS[3]] = surface_work_io[None]
+    for c in ti.static(range(len(WHEEL_COLUMNS))):
+        buffer_out[row, c] = out[c]

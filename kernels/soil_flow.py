@@ -62,9 +62,11 @@ def func_find_berm(i, j, s: ti.template(), axis: ti.template(), lo, hi, origin, 
 @ti.func
 def func_spread_berm(i, j, start, s: ti.template(), share, axis: ti.template(), n_cols: ti.template(),
                      berm_io: ti.template(), lowest_io: ti.template(), offset_io: ti.template(),
-                     surface_io: ti.template(), surface_change_io: ti.template()):
+                     surface_io: ti.template(), surface_change_io: ti.template(), live: ti.template(),
+                     live_lowest_io: ti.template()):
     """Add ``share`` (m over one column) evenly to n_cols columns from ``start`` outwards in
-    direction s; returns what fell off the grid (m over one column)."""
+    direction s; returns what fell off the grid (m over one column).  ``live`` (static):
+    also raise ``live_lowest_io`` where ``lowest_io`` is raised (func_displace)."""
     n_b = ti.static(berm_io.shape[axis])
     lost = 0.0
     each = share / n_cols
@@ -80,6 +82,8 @@ def func_spread_berm(i, j, start, s: ti.template(), share, axis: ti.template(), 
                 # an untouched column's memory is its surface: it rises with the berm
                 if lowest_io[ii, jj] >= berm_io[ii, jj] - 1e-9:
                     lowest_io[ii, jj] = lowest_io[ii, jj] + each
+                    if ti.static(live):
+                        live_lowest_io[ii, jj] = live_lowest_io[ii, jj] + each
                 berm_io[ii, jj] = berm_io[ii, jj] + each
                 offset_io[ii, jj] = offset_io[ii, jj] + each
                 surface_io[ii, jj] = surface_io[ii, jj] + each
@@ -101,6 +105,10 @@ def func_displace(
     lowest_io: ti.template(), displaced_io: ti.template(), berm_from_io: ti.template(), berm_io: ti.template(),
     offset_io: ti.template(), surface_io: ti.template(), surface_change_io: ti.template(),
     displacement_work_io: ti.template(),
+    # ``live`` (static): lowest_io is a copy of the contact's memory taken before the tire
+    # moved on (the pipelined interval, kernels.wheel_interval), and live_lowest_io the
+    # memory itself, raised wherever the copy is (an untouched column rises with its berm):
+    live: ti.template(), live_lowest_io: ti.template(),
     # Out: (displaced, berm, left the grid) volumes, m^3, running totals per line along the
     # track (indexed by the coordinate along it; their sum is the grid's)
     flow_io: ti.template(),
@@ -144,7 +152,8 @@ def func_displace(
                     i, j = c, line
                 moved += func_displace_column(prm, h0, cell_area, axis, n_cols, lo, hi, nz, mass_in, rho_p_in, i,
                                               j, lowest_io, displaced_io, berm_from_io, berm_io, offset_io,
-                                              surface_io, surface_change_io, displacement_work_io)
+                                              surface_io, surface_change_io, displacement_work_io, live,
+                                              live_lowest_io)
             flow_io[line] = flow_io[line] + moved
 
 
@@ -153,7 +162,7 @@ def func_displace_column(prm, h0, cell_area, axis: ti.template(), n_cols: ti.tem
                          mass_in: ti.template(), rho_p_in: ti.template(), i, j, lowest_io: ti.template(),
                          displaced_io: ti.template(), berm_from_io: ti.template(), berm_io: ti.template(),
                          offset_io: ti.template(), surface_io: ti.template(), surface_change_io: ti.template(),
-                         displacement_work_io: ti.template()):
+                         displacement_work_io: ti.template(), live: ti.template(), live_lowest_io: ti.template()):
     """func_displace on column (i, j); returns the volumes (displaced, into berms, off the
     grid) it moved now, m^3.  [lo, hi]: where no berm may land, across the track."""
     moved = ti.Vector([0.0, 0.0, 0.0])
@@ -184,8 +193,8 @@ def func_displace_column(prm, h0, cell_area, axis: ti.template(), n_cols: ti.tem
             surface_io[i, j] = surface_io[i, j] - delta
             surface_change_io[i, j] = surface_change_io[i, j] - delta
             lost = func_spread_berm(i, j, sides[0], -1, 0.5 * delta, axis, n_cols, berm_io, lowest_io,
-                                    offset_io, surface_io, surface_change_io)
+                                    offset_io, surface_io, surface_change_io, live, live_lowest_io)
             lost += func_spread_berm(i, j, sides[1], 1, 0.5 * delta, axis, n_cols, berm_io, lowest_io,
-                                     offset_io, surface_io, surface_change_io)
+                                     offset_io, surface_io, surface_change_io, live, live_lowest_io)
             moved = ti.Vector([delta, delta - lost, lost]) * cell_area
     return moved

@@ -27,6 +27,9 @@ from . import soil_flow as sf
 from . import spread as sp
 from . import subsoil_stress as ss
 
+# a fast band's entries in a row of Terrain.band_work: its work (J), plastic work (J), power (W)
+BAND_WORK = 3
+
 
 def group_loads(sub_used, sub_points, n: int, group, xy, force, count):
     """What stress group ``n`` (a row of Terrain.stress_groups or FastBand.runs) sums, chosen
@@ -111,13 +114,51 @@ def func_terrain_displace(terrain: ti.template(), contact: ti.template(), region
     """One soil: the rut the grid's compaction does not explain goes to berms
     (kernels.soil_flow.func_displace) on the columns of ``regions[0..n_regions-1]``;
     compiled in only for a Bekker contact with ``coupling.surface: one_soil``."""
+    func_terrain_displace_from(terrain, contact, contact.lowest, False, regions, n_regions)
+
+
+@ti.func
+def func_terrain_displace_from(terrain: ti.template(), contact: ti.template(), memory: ti.template(),
+                               live: ti.template(), regions: ti.template(), n_regions: ti.template()):
+    """func_terrain_displace from the contact memory ``memory``: the contact's own, or
+    (``live``, static) the copy the pipelined interval took before its tire moved on
+    (kernels.wheel_interval; the contact's memory is raised wherever the copy is)."""
     if ti.static(terrain.displaces):
         sf.func_displace(contact.prm[None], ti.static(terrain.h0), ti.static(terrain.cell_area),
                          ti.static(terrain.berm_axis), ti.static(terrain.berm_columns),
                          ti.static(terrain.berm_clearance), terrain.mass, terrain.rho_p,
-                         regions, n_regions, terrain.bbox, contact.lowest, terrain.displaced, terrain.berm_from,
+                         regions, n_regions, terrain.bbox, memory, terrain.displaced, terrain.berm_from,
                          terrain.berm, terrain.surface_offset, terrain.surface, terrain.surface_change,
-                         terrain.displacement_work, terrain.flow)
+                         terrain.displacement_work, live, contact.lowest, terrain.flow)
+
+
+@ti.func
+def func_copy_flow_memory(terrain: ti.template(), contact: ti.template()):
+    """The contact memory and the berms on every line along the track that the one-soil
+    flow visits now (terrain.flow_region[0]; a berm lands on its own line, anywhere across
+    it) into ``terrain.flow_memory`` and ``terrain.flow_berm``: one serial task, a few
+    thousand columns."""
+    if ti.static(terrain.displaces):
+        memory_out, berm_out = ti.static(terrain.flow_memory, terrain.flow_berm)
+        axis = ti.static(terrain.berm_axis)
+        along = ti.static(1 - axis)
+        u = terrain.flow_region[0]
+        n_across = ti.static(contact.lowest.shape[axis])
+        ti.loop_config(serialize=True)
+        for line in range(u[2 * along], u[2 * along + 1]):
+            for c in range(n_across):
+                i, j = line, c
+                if ti.static(axis == 0):
+                    i, j = c, line
+                memory_out[i, j] = contact.lowest[i, j]
+                berm_out[i, j] = terrain.berm[i, j]
+
+
+@ti.func
+def func_terrain_displace_copied(terrain: ti.template(), contact: ti.template()):
+    """The fast update's one-soil flow from the memory func_copy_flow_memory copied."""
+    if ti.static(terrain.displaces):
+        func_terrain_displace_from(terrain, contact, terrain.flow_memory, True, terrain.flow_region, 1)
 
 
 @ti.kernel
@@ -320,10 +361,14 @@ def func_band_stress_column(terrain: ti.template(), b: ti.template(), i, j):
 def func_fast_compact(terrain: ti.template()):
     """Each due band's density law over its own interval, band by band, then the surface
     (the staged profile's plan; the users' launch fuses it with the stress, func_fast_columns)."""
+    func_clear_band_work(terrain)
     for b in ti.static(terrain.bands):
         u = b.cregion[None]
         for i, j in ti.ndrange((u[0], u[1]), (u[2], u[3])):
-            func_band_compact_column(terrain, b, i, j)
+            w = func_band_compact_column(terrain, b, i, j)
+            for c in ti.static(range(BAND_WORK)):
+                terrain.band_work[i][BAND_WORK * b.index + c] += w[c]
+    func_fast_band_sums(terrain)
     kc.func_surface_from_bands(ti.static(terrain.base_z), terrain.surf_region, terrain.flow_region,
                                terrain.band_height, terrain.surface_offset, terrain.surface, terrain.surface_change)
 
@@ -331,8 +376,9 @@ def func_fast_compact(terrain: ti.template()):
 @ti.func
 def func_band_compact_column(terrain: ti.template(), b: ti.template(), i, j):
     """Band b's density law on column (i, j) over the band's interval
-    (kernels.compaction.func_compact_band_column on the terrain's fields)."""
-    kc.func_compact_band_column(
+    (kernels.compaction.func_compact_band_column on the terrain's fields); returns its work
+    there (J: total, plastic) and its power (W)."""
+    return kc.func_compact_band_column(
         terrain.rho_ks, terrain.c_index, terrain.cs_index, terrain.sigma_k, terrain.sigma_s, terrain.fast_decay,
         ti.static(terrain.with_osr), terrain.law, terrain.osr_rho_s, terrain.osr_v_i, terrain.osr_l_y,
         terrain.osr_n, terrain.osr_lambda, terrain.osr_kappa, terrain.osr_kappa2, terrain.osr_p_per_sigma, b.k0,
@@ -340,7 +386,38 @@ def func_band_compact_column(terrain: ti.template(), b: ti.template(), i, j):
         ti.static(terrain.origin[0]), ti.static(terrain.origin[1]), ti.static(terrain.dx), terrain.cutoff_by_k,
         b.dt[None], b.sregion[None], b.bbox[None], b.coarse, terrain.mass, terrain.sigma, terrain.rho,
         terrain.rho_p, terrain.sigma_yield, terrain.sigma_prev, terrain.sigma_peak, terrain.energy,
-        terrain.energy_plastic, terrain.band_height, terrain.power, terrain.depth, terrain.totals, b.power, i, j)
+        terrain.energy_plastic, terrain.band_height, terrain.power, terrain.depth, i, j)
+
+
+@ti.func
+def func_clear_band_work(terrain: ti.template()):
+    """Zero ``terrain.band_work`` on the rows of func_fast_columns' region, for the plans
+    that add their columns' work into it (the staged profile, a GPU)."""
+    u = func_fast_columns_region(terrain)
+    for i in range(u[0], u[1]):
+        terrain.band_work[i] = ti.Vector([0.0] * terrain.band_work.n)
+
+
+@ti.func
+def func_fast_band_sums(terrain: ti.template()):
+    """The due bands' work, held per row of columns in ``terrain.band_work`` (band b's
+    total work, plastic work and power at components BAND_WORK b + 0, 1, 2), into the
+    totals (this update, total, plastic, power) and each band's power: one serial task,
+    rows in order, so the sums do not depend on which thread did which row.
+    (func_fast_schedule set the totals' update energy to 0 and their power to the bands'
+    not due.)"""
+    u = func_fast_columns_region(terrain)
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        for b in ti.static(terrain.bands):
+            if b.cregion[None][1] > b.cregion[None][0]:          # due now
+                e, e_p, power = 0.0, 0.0, 0.0
+                for i in range(u[0], u[1]):
+                    e += terrain.band_work[i][BAND_WORK * b.index]
+                    e_p += terrain.band_work[i][BAND_WORK * b.index + 1]
+                    power += terrain.band_work[i][BAND_WORK * b.index + 2]
+                terrain.totals[None] += ti.Vector([e, e, e_p, power])
+                b.power[None] += power
 
 
 def has_coarse_bands(bands) -> bool:
@@ -421,7 +498,7 @@ def func_fast_columns(terrain: ti.template()):
     they write other columns.  The loop runs over the columns where the surface is rebuilt
     (a band moved now or at the update before, the one-soil flow's columns now and before),
     which hold every due band's compaction region."""
-    u = ss.func_union(ss.func_union(terrain.flow_region[0], terrain.flow_region[1]), terrain.surf_region[1])
+    u = func_fast_columns_region(terrain)
     if ti.static(sp.on_cpu()):
         # the rows of columns dealt to the threads in turn (kernels.spread): the work sits
         # under the tire; a row, not a column, so that two threads never write columns side
@@ -430,27 +507,63 @@ def func_fast_columns(terrain: ti.template()):
         for m in range(sp.func_spread_range(n_rows)):
             row = sp.func_spread_item(m, n_rows)
             if row < n_rows:
-                for j in range(u[2], u[3]):
-                    func_fast_column(terrain, u[0] + row, j)
+                func_fast_column_row(terrain, u, row)
     else:                       # a GPU thread per column
+        func_clear_band_work(terrain)
         for i, j in ti.ndrange((u[0], u[1]), (u[2], u[3])):
-            func_fast_column(terrain, i, j)
+            terrain.band_work[i] += func_fast_column(terrain, i, j)
+    func_fast_band_sums(terrain)
+
+
+@ti.func
+def func_fast_columns_region(terrain: ti.template()):
+    """func_fast_columns' columns (i0, i1, j0, j1, half-open): where the surface is rebuilt."""
+    return ss.func_union(ss.func_union(terrain.flow_region[0], terrain.flow_region[1]), terrain.surf_region[1])
+
+
+@ti.func
+def func_fast_column_row(terrain: ti.template(), u, row):
+    """func_fast_columns' work on row ``row`` of its region ``u``, column after column, and
+    the row's bands' work into ``terrain.band_work`` (func_fast_band_sums)."""
+    work = ti.Vector([0.0] * terrain.band_work.n)
+    for j in range(u[2], u[3]):
+        work += func_fast_column(terrain, u[0] + row, j)
+    terrain.band_work[u[0] + row] = work
+
+
+@ti.func
+def func_fast_rows_taken(terrain: ti.template(), u):
+    """func_fast_columns' rows of region ``u``, each taken by whichever worker asks first
+    (``terrain.rows_taken``, reset to 0 before the task): inside the pipelined interval's
+    task (kernels.wheel_interval), where one worker starts with the tire's sub-steps and
+    joins when they are done.  A column depends only on itself, so which worker does a
+    row changes nothing in the soil."""
+    n_rows = ti.max(u[1] - u[0], 0)
+    row = ti.atomic_add(terrain.rows_taken[None], 1)
+    while row < n_rows:
+        func_fast_column_row(terrain, u, row)
+        row = ti.atomic_add(terrain.rows_taken[None], 1)
 
 
 @ti.func
 def func_fast_column(terrain: ti.template(), i, j):
-    """func_fast_columns' work on column (i, j)."""
+    """func_fast_columns' work on column (i, j); returns its bands' work (as a row of
+    ``terrain.band_work``, func_fast_band_sums)."""
     for b in ti.static(terrain.bands):
         if ti.static(b.c == 1):
             sr = b.sregion[None]
             if sr[0] <= i < sr[1] and sr[2] <= j < sr[3]:
                 func_band_stress_column(terrain, b, i, j)
+    work = ti.Vector([0.0] * terrain.band_work.n)
     for b in ti.static(terrain.bands):
         cr = b.cregion[None]
         if cr[0] <= i < cr[1] and cr[2] <= j < cr[3]:
-            func_band_compact_column(terrain, b, i, j)
+            w = func_band_compact_column(terrain, b, i, j)
+            for c in ti.static(range(BAND_WORK)):
+                work[BAND_WORK * b.index + c] = w[c]
     kc.func_surface_column(ti.static(terrain.base_z), terrain.band_height, terrain.surface_offset, terrain.surface,
                            terrain.surface_change, i, j)
+    return work
 
 
 @ti.kernel
@@ -466,13 +579,21 @@ def func_terrain_update_fast(terrain: ti.template(), contact: ti.template(), n_n
     fields, as kernel_terrain_update) and its reach, the bands' schedule and load lists,
     the due coarse bands' nodes, then the due bands' stress and compaction and the surface
     in one parallel task (func_fast_columns), and (one soil) the berms."""
+    func_fast_update_before_columns(terrain, contact, n_nodes, cap, dt)
+    func_fast_columns(terrain)
+    func_terrain_displace(terrain, contact, terrain.flow_region, 1)
+
+
+@ti.func
+def func_fast_update_before_columns(terrain: ti.template(), contact: ti.template(), n_nodes, cap: ti.template(),
+                                    dt):
+    """The fast update up to its column task (func_terrain_update_fast): the load list, its
+    reach, the bands' schedule and the due coarse bands' nodes."""
     ct.func_loads_to_terrain(n_nodes, contact, cap, terrain.load_xy, terrain.load_force, terrain.load_axis,
                              terrain.load_half, terrain.load_count, terrain.stress_cap)
     func_terrain_prepare(terrain, False)
     func_fast_schedule(terrain, dt, False)
     func_fast_coarse_stress(terrain)
-    func_fast_columns(terrain)
-    func_terrain_displace(terrain, contact, terrain.flow_region, 1)
 
 
 @ti.kernel

@@ -159,7 +159,7 @@ def func_element_forces(nm: ti.i32, R, prm, axis_c, axis_r, d, dd, f_out, with_e
     # rim - sidewall springs (planes 0 and 1): radial k1, circumferential k2, lateral k7
     for n in range(2 * nm):
         Ec, Ey, Er = func_axes(R, axis_c, axis_r, n)
-        f_out[n] += -(prm.k[0] * d[n][2]) * Er - (prm.k[1] * d[n][0]) * Ec - (prm.k[6] * d[n][1]) * Ey
+        f_out[n] = f_out[n] + (-(prm.k[0] * d[n][2]) * Er - (prm.k[1] * d[n][0]) * Ec - (prm.k[6] * d[n][1]) * Ey)
         if ti.static(with_energy):
             pe += 0.5 * (prm.k[0] * d[n][2] ** 2 + prm.k[1] * d[n][0] ** 2 + prm.k[6] * d[n][1] ** 2)
     # in-plane neighbours: radial difference k3, circumferential difference k4 c4
@@ -171,8 +171,8 @@ def func_element_forces(nm: ti.i32, R, prm, axis_c, axis_r, d, dd, f_out, with_e
         dr, dc = d[m][2] - d[n][2], d[m][0] - d[n][0]
         sr = prm.k[2] * dr
         sc = prm.k[3] * dc + prm.c[3] * (dd[m][0] - dd[n][0])
-        f_out[n] += sr * Er_n + sc * Ec_n
-        f_out[m] += -sr * Er_m - sc * Ec_m
+        f_out[n] = f_out[n] + (sr * Er_n + sc * Ec_n)
+        f_out[m] = f_out[m] + (-sr * Er_m - sc * Ec_m)
         if ti.static(with_energy):
             pe += 0.5 * (prm.k[2] * dr * dr + prm.k[3] * dc * dc)
     # sidewall - belt at the same angle: lateral k5, radial k6, circumferential k8
@@ -181,8 +181,8 @@ def func_element_forces(nm: ti.i32, R, prm, axis_c, axis_r, d, dd, f_out, with_e
         Ec, Ey, Er = func_axes(R, axis_c, axis_r, n)
         dy, dr, dc = d[b][1] - d[n][1], d[b][2] - d[n][2], d[b][0] - d[n][0]
         g = prm.k[4] * dy * Ey + prm.k[5] * dr * Er + prm.k[7] * dc * Ec
-        f_out[n] += g
-        f_out[b] += -g
+        f_out[n] = f_out[n] + g
+        f_out[b] = f_out[b] + (-g)
         if ti.static(with_energy):
             pe += 0.5 * (prm.k[4] * dy * dy + prm.k[5] * dr * dr + prm.k[7] * dc * dc)
     return pe
@@ -304,7 +304,7 @@ def func_ring_implicit(nm: ti.i32, dt, Xs, Rs, prm, node_mass, axis_c, axis_r, p
     for n in range(3 * nm):
         Ec, Ey, Er = func_axes(Rs, axis_c, axis_r, n)
         change = (sc * work[n][0] - dv_in[n][0]) * Ec + (sr * work[n][2] - dv_in[n][2]) * Er
-        vel[n] += change
+        vel[n] = vel[n] + change
         f = node_mass[n] / dt * change
         F -= f
         T -= (pos[n] - Xs).cross(f)
@@ -354,9 +354,9 @@ def func_angle_implicit_damping(a, nm: ti.i32, dt, Xs, Vs, Ws, Rs, prm, node_mas
     uB_new = (mB * uB + e * mL * uL / aL + e * mR * uR / aR) / (b - e * e / aL - e * e / aR)
     uL_new = (mL * uL + e * uB_new) / aL
     uR_new = (mR * uR + e * uB_new) / aR
-    vel[L] += func_world(Ec, Ey, Er, uL_new - uL)
-    vel[Rn] += func_world(Ec, Ey, Er, uR_new - uR)
-    vel[B] += func_world(Ec, Ey, Er, uB_new - uB)
+    vel[L] = vel[L] + func_world(Ec, Ey, Er, uL_new - uL)
+    vel[Rn] = vel[Rn] + func_world(Ec, Ey, Er, uR_new - uR)
+    vel[B] = vel[B] + func_world(Ec, Ey, Er, uB_new - uB)
     # the rim dampers pull the rim along the nodes' rates
     fLw = func_world(Ec, Ey, Er, c_rim * uL_new)
     fRw = func_world(Ec, Ey, Er, c_rim * uR_new)
@@ -402,7 +402,7 @@ def func_node_contact_step(n, fe, dt, Xs, Rs, g, rigid: ti.template(), ground: t
         Ec, Ey, Er = func_axes(Rs, axis_c, axis_r, n)
         dv = dt * func_project(Ec, Ey, Er, acc)
         dv_out[n] = dv
-        vel[n] += func_world(Ec, Ey, Er, dv)
+        vel[n] = vel[n] + func_world(Ec, Ey, Er, dv)
         # the rim takes the reaction of the element force (the ring's implicit step adds
         # the reaction of its change)
         F = -fe
@@ -481,48 +481,59 @@ def func_tire_substeps(n_sub, dt, rim_mass, rigid: ti.template(), ground: ti.tem
 
     ``tire``: the state block of an engine.tire.Tire (see tire_fields); ``soil``:
     its kernels.contact soil block (used when ``ground`` is GROUND_SOIL)."""
+    ti.loop_config(serialize=True)
+    for _ in range(n_sub):
+        func_tire_substep(dt, rim_mass, rigid, ground, law, tire, soil)
+
+
+@ti.func
+def func_tire_substep(dt, rim_mass, rigid: ti.template(), ground: ti.template(), law: ti.template(),
+                      tire: ti.template(), soil: ti.template()):
+    """One sub-step of func_tire_substeps.  Its field updates are loads and stores, never
+    ``+=``: inside a parallel task (kernels.wheel_interval's pipelined interval, where the
+    sub-steps run as one thread's work item) Taichi compiles ``+=`` on a field into an
+    atomic operation, a compare-and-swap loop for a float on the CPU, though one thread
+    writes each element (docs/performance.md)."""
     nm = ti.static(tire.nm_kernel)
     (prm, node_mass, u, ec, er, rim_inertia_body, gravity, rim_force_in, rim_torque_in, dof_held, dof_target,
      drive_frame, X, V, W, R, pos, vel, d, dd, axis_c, axis_r, f_elem, f_contact,
      contact_total_out) = ti.static(tire_fields(tire))
-    ti.loop_config(serialize=True)
-    for _ in range(n_sub):
-        Xs, Vs, Ws, Rs = X[None], V[None], W[None], R[None]
-        g = gravity[None]
-        n_nodes = 3 * nm
-        if ti.static(not rigid or ground == GROUND_SOIL):      # the elements and the soil use them
-            func_world_axes(n_nodes, Rs, ec, er, axis_c, axis_r)
-        if ti.static(not rigid):       # a rigid wheel's nodes were placed at the end of the last step
-            func_deformations(nm, Xs, Vs, Ws, Rs, pos, vel, u, ec, er, axis_c, axis_r, d, dd)
-            func_element_forces(nm, Rs, prm[None], axis_c, axis_r, d, dd, f_elem, False)
-        F, T = func_rim_applied(Vs, g, rim_mass, prm[None], rim_force_in, rim_torque_in)
-        ctot = ti.Vector([0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    Xs, Vs, Ws, Rs = X[None], V[None], W[None], R[None]
+    g = gravity[None]
+    n_nodes = 3 * nm
+    if ti.static(not rigid or ground == GROUND_SOIL):      # the elements and the soil use them
+        func_world_axes(n_nodes, Rs, ec, er, axis_c, axis_r)
+    if ti.static(not rigid):       # a rigid wheel's nodes were placed at the end of the last step
+        func_deformations(nm, Xs, Vs, Ws, Rs, pos, vel, u, ec, er, axis_c, axis_r, d, dd)
+        func_element_forces(nm, Rs, prm[None], axis_c, axis_r, d, dd, f_elem, False)
+    F, T = func_rim_applied(Vs, g, rim_mass, prm[None], rim_force_in, rim_torque_in)
+    ctot = ti.Vector([0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+    for n in range(n_nodes):
+        c6, Fn, Tn = func_node_contact_step(n, f_elem[n], dt, Xs, Rs, g, rigid, ground, soil, law, False,
+                                            prm[None], node_mass, axis_c, axis_r, pos, vel, f_contact,
+                                            tire.ring_dv)
+        ctot += c6
+        F += Fn
+        T += Tn
+    if ti.static(not rigid):
+        Fr, Tr = func_ring_implicit(nm, dt, Xs, Rs, prm[None], node_mass, axis_c, axis_r, pos, vel, tire.ring_dv,
+                                    tire.ring_work)
+        F += Fr
+        T += Tr
+        Fd, Td = func_implicit_local_damping(nm, dt, Xs, Vs, Ws, Rs, prm[None], node_mass, axis_c, axis_r, pos,
+                                             vel)
+        F += Fd
+        T += Td
         for n in range(n_nodes):
-            c6, Fn, Tn = func_node_contact_step(n, f_elem[n], dt, Xs, Rs, g, rigid, ground, soil, law, False,
-                                                prm[None], node_mass, axis_c, axis_r, pos, vel, f_contact,
-                                                tire.ring_dv)
-            ctot += c6
-            F += Fn
-            T += Tn
-        if ti.static(not rigid):
-            Fr, Tr = func_ring_implicit(nm, dt, Xs, Rs, prm[None], node_mass, axis_c, axis_r, pos, vel, tire.ring_dv,
-                                        tire.ring_work)
-            F += Fr
-            T += Tr
-            Fd, Td = func_implicit_local_damping(nm, dt, Xs, Vs, Ws, Rs, prm[None], node_mass, axis_c, axis_r, pos,
-                                                 vel)
-            F += Fd
-            T += Td
-            for n in range(n_nodes):
-                pos[n] += dt * vel[n]
-        contact_total_out[None] = ctot
-        if ti.static(ground == GROUND_SOIL):
-            soil.acc_steps[None] += 1
-        func_rim_step(F, T, dt, Xs, Vs, Ws, Rs, rim_mass, rim_inertia_body, prm[None], dof_held, dof_target,
-                      drive_frame, X, V, W, R)
-        if ti.static(rigid):          # nodes ride on the rim: keep them at its new pose
-            for n in range(n_nodes):
-                func_rigid_node_place(n, u, X, V, W, R, pos, vel)
+            pos[n] = pos[n] + dt * vel[n]
+    contact_total_out[None] = ctot
+    if ti.static(ground == GROUND_SOIL):
+        soil.acc_steps[None] = soil.acc_steps[None] + 1
+    func_rim_step(F, T, dt, Xs, Vs, Ws, Rs, rim_mass, rim_inertia_body, prm[None], dof_held, dof_target,
+                  drive_frame, X, V, W, R)
+    if ti.static(rigid):          # nodes ride on the rim: keep them at its new pose
+        for n in range(n_nodes):
+            func_rigid_node_place(n, u, X, V, W, R, pos, vel)
 
 
 # threads of the one block of kernel_tire_substeps_block; a power of two (tree reduction)

@@ -19,7 +19,9 @@ INTERVAL_LAUNCHES).
 """
 import taichi as ti
 
+from . import contact as ct
 from . import diagnostics as kd
+from . import spread as sp
 from . import terrain_update as ku
 from . import tire_dynamics as kt
 
@@ -83,3 +85,100 @@ def kernel_terrain_interval(
     func_terrain_and_row(rigid, law, tire, soil, terrain, update, n_nodes, cap, terrain_dt, row, t, pass_index, r_e,
                          rut_offset, half_width, heading_in, totals_in, grid_rut, grid_box, grid_bottom, buried_depth,
                          surface_work_io, health_io, buffer_out)
+
+
+# A node this close above a berm the flow has just changed (m), on its column or one beside
+# it, may have borne on it had it seen the change (kernels.wheel_interval
+# func_flag_fresh_berms): generous, so that a miss needs the node to fall faster than 5 m/s
+FRESH_BERM_MARGIN_M = 0.01
+
+
+@ti.kernel
+def kernel_wheel_interval_pipelined(
+    # The tire's sub-steps of the next interval (as kernel_wheel_interval):
+    n_sub: ti.i32, dt: float, rim_mass: float, rigid: ti.template(), ground: ti.template(), law: ti.template(),
+    tire: ti.template(), soil: ti.template(),
+    # The fast terrain update of the interval the tire has done, from its reactions:
+    terrain: ti.template(), n_nodes: ti.i32, cap: ti.template(), terrain_dt: float,
+    # That interval's row (as kernel_wheel_interval), and the row's tire half held between
+    # the two halves (a 0-d vector field of kernels.diagnostics.ROW_STAGE):
+    row: ti.i32, t: float, pass_index: ti.i32, r_e: float, rut_offset: float, half_width: float,
+    heading_in: ti.template(), totals_in: ti.template(), grid_rut: ti.template(), grid_box: ti.template(),
+    grid_bottom: float, buried_depth: float, surface_work_io: ti.template(), health_io: ti.template(),
+    buffer_out: ti.template(), stage: ti.template(),
+    # 0-d i32: 0 while the tire runs beside the columns; set to 1 (for good) once it met a
+    # berm the flow had just changed, after which it runs after the flow, as in plain order:
+    serial_tire_io: ti.template(),
+):
+    """Interval n's soil beside interval n + 1's tire, in one launch (the pipelined interval).
+
+    Order: the row's tire half of interval n (the tire as interval n left it), interval
+    n's fast update up to its column task (its load list takes and clears the contact's
+    reactions of interval n) and a copy of the contact memory and the berms on the flow's
+    lines, then ONE parallel task in which worker 0 runs interval n + 1's sub-steps and
+    every worker takes rows of interval n's columns (worker 0 once its sub-steps are done),
+    then the rows' band work into the totals, interval n's one-soil flow from the copied
+    memory, and the row's soil half.
+
+    Why it is safe: with a Bekker contact and one soil the tire reads the berms (its
+    surface) and the contact memory; the column task writes neither; the flow, which reads
+    the memory and writes the berms, runs after the task from the memory as interval n
+    left it.  So the tire of n + 1 sees the berms as interval n - 1 left them, 2 ms late;
+    every field has one writer at a time, and the soil is the same bit for bit on any
+    number of threads.  Where that lag could matter (a node near a berm the flow of n has
+    just changed: func_flag_fresh_berms) the launch sets ``serial_tire_io``, and from the
+    next launch on the tire runs after the flow, in the plain order (engine.simulation
+    WheelRun.pipelined_interval; docs/performance.md, "The pipelined interval")."""
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        stage[None] = kd.func_wheel_row_tire(t, pass_index, r_e, heading_in, rigid, tire, soil, grid_box, grid_bottom,
+                                             buried_depth, health_io)
+    ku.func_fast_update_before_columns(terrain, soil, n_nodes, cap, terrain_dt)
+    ku.func_copy_flow_memory(terrain, soil)
+    u = ku.func_fast_columns_region(terrain)
+    terrain.rows_taken[None] = 0
+    beside = serial_tire_io[None] == 0
+    for m in range(sp.func_worker_range()):
+        w = sp.func_worker(m)
+        if w == 0 and beside:
+            for _s in range(n_sub):
+                kt.func_tire_substep(dt, rim_mass, rigid, ground, law, tire, soil)
+        if w >= 0:
+            ku.func_fast_rows_taken(terrain, u)
+    ku.func_fast_band_sums(terrain)
+    ku.func_terrain_displace_copied(terrain, soil)
+    ti.loop_config(serialize=True)
+    for _ in range(1):
+        kd.func_wheel_row_soil(stage[None], row, t, rut_offset, half_width, soil, law, terrain, totals_in, grid_rut,
+                               surface_work_io, health_io, buffer_out)
+        if beside:
+            func_flag_fresh_berms(tire, soil, terrain, serial_tire_io)
+        else:
+            for _s in range(n_sub):
+                kt.func_tire_substep(dt, rim_mass, rigid, ground, law, tire, soil)
+
+
+@ti.func
+def func_flag_fresh_berms(tire: ti.template(), soil: ti.template(), terrain: ti.template(),
+                          serial_tire_io: ti.template()):
+    """Set ``serial_tire_io`` if a tire node (where interval n + 1 left it) lies less than
+    FRESH_BERM_MARGIN_M above a berm that interval n's flow changed, on the node's column
+    or one beside it: the tire, which read the berms before that change, might have borne
+    on it.  Only the flow's lines are compared, where terrain.flow_berm holds the berms
+    the tire read (elsewhere the flow changed nothing)."""
+    if ti.static(terrain.displaces):
+        axis = ti.static(terrain.berm_axis)
+        along = ti.static(1 - axis)
+        u = terrain.flow_region[0]
+        prm = soil.prm[None]
+        nx, ny = ti.static(terrain.shape[0], terrain.shape[1])
+        for n in range(tire.pos.shape[0]):
+            p = tire.pos[n]
+            ci, cj, _inside = ct.func_column(p[0], p[1], prm, nx, ny)
+            for di, dj in ti.static(ti.ndrange((-1, 2), (-1, 2))):
+                i, j = ci + di, cj + dj
+                line = i if ti.static(along == 0) else j
+                if 0 <= i < nx and 0 <= j < ny and u[2 * along] <= line < u[2 * along + 1]:
+                    if terrain.berm[i, j] != terrain.flow_berm[i, j] and \
+                            p[2] < terrain.berm[i, j] + FRESH_BERM_MARGIN_M:
+                        serial_tire_io[None] = 1

@@ -64,17 +64,19 @@ CONTRACT_CASE = ("rolling_ltx.yaml", 1.0, ["tire.masses_per_plane=48"])
 OUTSIDE_CONTRACT = ("displacement_work_j",)
 
 
-def run_shortened(scenario, roll_s, overrides, update):
+def run_shortened(scenario, roll_s, overrides, update, launch="auto"):
     """One wheel run of ``scenario`` (a path or a shipped name) on the current backend with
-    ``stress.update=update`` and its last phase cut to ``roll_s``: (steady means of the last
-    half of that phase, the soil's total energy, the terrain's fields, wall s)."""
+    ``stress.update=update`` and its last phase cut to ``roll_s``, stepped as WheelRun.run
+    steps (pipelined where the run is; ``launch``: WheelRun's): (steady means of the last
+    half of that phase, the soil's total energy, the terrain's fields, wall s, whether it
+    was pipelined, whether its pipelined interval fell back to the plain order)."""
     from ..engine.config import load_scenario
     from ..engine.drivers import apply_drivers
     from ..engine.simulation import WHEEL_COLUMNS, WheelRun
 
     path = SCENARIOS / scenario if not Path(scenario).exists() else Path(scenario)
     sc, _ = load_scenario(path, list(overrides) + [f"stress.update={update}"])
-    run = WheelRun(sc)
+    run = WheelRun(sc, launch=launch)
     t0 = time.perf_counter()
     for p in range(sc.passes):
         run.place(sc.phases[0].drivers)
@@ -82,7 +84,8 @@ def run_shortened(scenario, roll_s, overrides, update):
             apply_drivers(run.tire, ph.drivers)
             duration = roll_s if ph is sc.phases[-1] else ph.duration_s
             for _ in range(max(1, int(round(duration / run.steps["terrain_dt"])))):
-                run.interval(p, ph.drivers)
+                run.pipelined_interval(p, ph.drivers)
+            run.drain(p, ph.drivers)
     fields = run.terrain.fields()
     energy = run.terrain.totals_host()["energy_j"]
     wall = time.perf_counter() - t0
@@ -91,7 +94,7 @@ def run_shortened(scenario, roll_s, overrides, update):
     rows = table[table[:, c["t_s"]] > run.t - 0.5 * roll_s + 1e-9]
     means = {k: float(rows[:, c[k]].mean()) for k in ("fx_n", "my_nm", "rut_depth_m")}
     means["sinkage_m"] = float(rows[:, [c["sinkage_left_m"], c["sinkage_right_m"], c["sinkage_belt_m"]]].mean())
-    return means, float(energy), fields, wall
+    return means, float(energy), fields, wall, run.pipelined, run.pipelined and run.tire_after_soil
 
 
 def contract_errors(exact, fast):
@@ -147,17 +150,20 @@ def time_rolling(threads, precision, arch, seconds, overrides=(), case="referenc
     first = None
     for staged in (False, True):                # warm-up: compile both launch plans, the users' one first
         run.time_stages = staged
+        t_first = time.perf_counter()
         for _ in range(int(round(0.15 / run.steps["terrain_dt"]))):
-            t0 = time.perf_counter()
-            run.interval(0, roll)
-            if first is None:
+            run.pipelined_interval(0, roll)
+            # the first interval compiles (pipelined: the first two, the tire's alone first)
+            if first is None and (not run.pipelined or run._pipelined_launches):
                 backend.sync()
-                first = time.perf_counter() - t0
+                first = time.perf_counter() - t_first
+        run.drain(0, roll)
     backend.sync()
-    run.time_stages = False                     # the run as users get it: one terrain launch
+    run.time_stages = False                     # the run as users get it (WheelRun.run's intervals)
     t0 = time.perf_counter()
     for _ in range(n):
-        run.interval(0, roll)
+        run.pipelined_interval(0, roll)
+    run.drain(0, roll)
     backend.sync()
     wall = time.perf_counter() - t0
     # the profile: the same intervals again with each stage launched and waited for

@@ -66,7 +66,7 @@ def rolling_run(scenario, overrides, warmup: int, **wheel_run_options):
     run.place(drivers)
     apply_drivers(run.tire, drivers)
     for _ in range(warmup):
-        run.interval(0, drivers)
+        run.pipelined_interval(0, drivers)        # as WheelRun.run steps (pipelined where it can be)
     return run, drivers
 
 

@@ -70,7 +70,8 @@ def test_the_bands_cut_off_at_fast_cutoff_and_the_exact_update_at_cutoff(ti32):
 @pytest.mark.slow
 def test_fast_update_holds_the_contract_on_the_reference_case(ti32):
     exact = run_shortened("rolling_ltx.yaml", 1.0, ["tire.masses_per_plane=48"], "exact")
-    fast = run_shortened("rolling_ltx.yaml", 1.0, ["tire.masses_per_plane=48"], "fast")
+    fast = run_shortened("rolling_ltx.yaml", 1.0, ["tire.masses_per_plane=48"], "fast", launch="one")
+    assert fast[4] and not fast[5] and not exact[4]     # the users' fast update: pipelined throughout
     check_contract(contract_errors(exact, fast))
     # energy and power per cell: the fields add up to the totals
     assert fast[2]["energy"].sum() == pytest.approx(fast[1], rel=1e-3)
@@ -82,7 +83,12 @@ def test_fast_update_holds_the_contract_when_cornering(ti32):
     """cornering_ltx (10 deg slip angle, 2 deg camber, bulldozing) shortened the same way.
     (multipass_rigid and lugged_rigid take the FFT path, which is always exact.)"""
     exact = run_shortened("cornering_ltx.yaml", 1.0, ["tire.masses_per_plane=48"], "exact")
-    fast = run_shortened("cornering_ltx.yaml", 1.0, ["tire.masses_per_plane=48"], "fast")
+    fast = run_shortened("cornering_ltx.yaml", 1.0, ["tire.masses_per_plane=48"], "fast", launch="one")
+    # the wheel rides onto its own berm: the pipelined interval put its tire after the soil
+    # (kernels.wheel_interval.func_flag_fresh_berms); with the tire beside the soil all the
+    # way, the top cells under the berm read 12 % (density change) and 17 % (sigma_z_max)
+    # of their largest values away from the exact update's
+    assert fast[4] and fast[5]
     check_contract(contract_errors(exact, fast))
 
 
@@ -104,6 +110,7 @@ def test_one_band_every_interval_is_the_exact_update(ti32, monkeypatch):
         assert np.array_equal(exact[2][key], fast[2][key]), key
     for key in ("surface_height", "cell_depth"):
         assert np.allclose(exact[2][key], fast[2][key], rtol=0.0, atol=1e-6), key
-    # the soil's energy total is a running sum that two threads add up in either order
-    # (docs/outputs.md, determinism): equal to f32 rounding, not bit for bit
-    assert fast[1] == pytest.approx(exact[1], rel=1e-6)
+    # the soil's energy total: the exact update adds its columns one by one, the fast one
+    # each row's sum (Terrain.band_work, func_fast_band_sums): equal to the f32 rounding of
+    # a sum of thousands of terms (2e-6), not bit for bit
+    assert fast[1] == pytest.approx(exact[1], rel=1e-5)
