@@ -280,11 +280,13 @@ def keep_partial(run_dir: RunDirectory, sc, exc: BaseException) -> Dict[str, Any
     run_dir.write_npz("fields.npz", fields)
     if snaps:
         run_dir.write_npz("contact_snapshots.npz", snapshot_arrays(snaps))
-    run_dir.write_json("summary.json", {"scenario": sc.kind, "complete": False, "sim_time_s": sim.t,
+    # the time the rows and the soil reached (a pipelined run's tire is an interval ahead)
+    sim_t = getattr(sim, "recorded_t", sim.t)
+    run_dir.write_json("summary.json", {"scenario": sc.kind, "complete": False, "sim_time_s": sim_t,
                                         "rows": int(len(table)), "tire": sc.tire.name, "soil": sc.soil.name,
                                         "note": "an unfinished run: time series and fields up to sim_time_s; "
                                                 "no steady means"})
-    return {"partial": True, "sim_time_s": sim.t, "rows": int(len(table))}
+    return {"partial": True, "sim_time_s": sim_t, "rows": int(len(table))}
 
 
 def check_checkpoint_every(every: Optional[float], kind: str, source: str) -> None:

@@ -218,12 +218,14 @@ class WheelRun:
         self.row_stage = ti.Vector.field(kd.ROW_STAGE, float, ())
         # The pipelined interval (kernels.wheel_interval.kernel_wheel_interval_pipelined):
         # interval n's soil and row beside interval n + 1's tire, in one launch.  Only where
-        # the tire reads nothing the column task writes: the fast update on the CPU in one
-        # launch, with the contact on the berms (Bekker, one soil) or on its own surface,
-        # not on the grid's surface (the penalty law, one soil).
+        # the tire reads nothing the column task writes and the row reads nothing the next
+        # tire writes: the fast update on the CPU in one launch, with a Bekker contact on
+        # one soil (the tire on the berms, the row's rut on the grid), not on the grid's
+        # surface (the penalty law) nor on its own (the row's rut is the contact memory's).
         self.pipelined = bool(pipeline and sc.coupling.terrain and self.launch == "one" and not time_stages
-                              and not self.tire.block_step and self.terrain.fft is None and self.terrain.bands
-                              and surface is not self.terrain.surface)
+                              and self.info.arch == "cpu" and not self.tire.block_step
+                              and self.terrain.fft is None and self.terrain.bands
+                              and self.terrain.displaces and surface is self.terrain.berm)
         # 1 once the pipelined interval's tire met a berm its soil had just changed: from then
         # on the run's tire runs after the soil (kernels.wheel_interval.func_flag_fresh_berms)
         self.serial_tire = ti.field(ti.i32, ())
@@ -337,7 +339,8 @@ class WheelRun:
 
         What it changes: the tire of interval n + 1 reads the berms as interval n - 1 left
         them (2 ms late); rows, fields and totals are otherwise those of the interval they
-        belong to, and the soil is the same bit for bit on any number of threads.  Once a
+        belong to, and the soil is the same bit for bit on any number of threads (after a
+        fall-back too: the guard's test does not depend on the threads).  Once a
         tire node comes near a berm the soil has just changed (a cornering wheel riding
         onto its own berm), the kernel runs the tire after the soil for the rest of the run:
         :attr:`tire_after_soil` (tests/test_pipelined_interval.py)."""
@@ -356,6 +359,12 @@ class WheelRun:
         self.stage_s["interval"] += time.perf_counter() - t0
         self.t += st["terrain_dt"]
         self._pending_t = self.t
+
+    @property
+    def recorded_t(self) -> float:
+        """The time the time series and the soil have reached: a pending interval's tire
+        (:meth:`pipelined_interval`) is one interval ahead of them."""
+        return self.t if self._pending_t is None else self.t - self.steps["terrain_dt"]
 
     @property
     def tire_after_soil(self) -> bool:
@@ -493,7 +502,7 @@ class WheelRun:
                                 # rate can be reported
                                 backend.sync()
                                 first_interval_s = time.perf_counter() - wall0
-                                self._first_sim_s = first_intervals * self.steps["terrain_dt"]
+                                self._first_sim_s = self.t        # (resumed: t since the run began)
                                 freeze_new_objects()
                             count += 1
                             if count % CHECK_EVERY == 0:

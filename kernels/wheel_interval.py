@@ -105,7 +105,7 @@ def kernel_wheel_interval_pipelined(
     row: ti.i32, t: float, pass_index: ti.i32, r_e: float, rut_offset: float, half_width: float,
     heading_in: ti.template(), totals_in: ti.template(), grid_rut: ti.template(), grid_box: ti.template(),
     grid_bottom: float, buried_depth: float, surface_work_io: ti.template(), health_io: ti.template(),
-    buffer_out: ti.template(), stage: ti.template(),
+    buffer_out: ti.template(), stage_io: ti.template(),
     # 0-d i32: 0 while the tire runs beside the columns; set to 1 (for good) once it met a
     # berm the flow had just changed, after which it runs after the flow, as in plain order:
     serial_tire_io: ti.template(),
@@ -131,7 +131,7 @@ def kernel_wheel_interval_pipelined(
     WheelRun.pipelined_interval; docs/performance.md, "The pipelined interval")."""
     ti.loop_config(serialize=True)
     for _ in range(1):
-        stage[None] = kd.func_wheel_row_tire(t, pass_index, r_e, heading_in, rigid, tire, soil, grid_box, grid_bottom,
+        stage_io[None] = kd.func_wheel_row_tire(t, pass_index, r_e, heading_in, rigid, tire, soil, grid_box, grid_bottom,
                                              buried_depth, health_io)
     ku.func_fast_update_before_columns(terrain, soil, n_nodes, cap, terrain_dt)
     ku.func_copy_flow_memory(terrain, soil)
@@ -149,9 +149,9 @@ def kernel_wheel_interval_pipelined(
     ku.func_terrain_displace_copied(terrain, soil)
     ti.loop_config(serialize=True)
     for _ in range(1):
-        kd.func_wheel_row_soil(stage[None], row, t, rut_offset, half_width, soil, law, terrain, totals_in, grid_rut,
+        kd.func_wheel_row_soil(stage_io[None], row, t, rut_offset, half_width, soil, law, terrain, totals_in, grid_rut,
                                surface_work_io, health_io, buffer_out)
-        if beside:
+        if beside and n_sub > 0:          # (a drain's tire did not move beside the soil)
             func_flag_fresh_berms(tire, soil, terrain, serial_tire_io)
         else:
             for _s in range(n_sub):
@@ -179,6 +179,7 @@ def func_flag_fresh_berms(tire: ti.template(), soil: ti.template(), terrain: ti.
                 i, j = ci + di, cj + dj
                 line = i if ti.static(along == 0) else j
                 if 0 <= i < nx and 0 <= j < ny and u[2 * along] <= line < u[2 * along + 1]:
+                    # (above the higher of the two: a berm the flow lowered had borne too)
                     if terrain.berm[i, j] != terrain.flow_berm[i, j] and \
-                            p[2] < terrain.berm[i, j] + FRESH_BERM_MARGIN_M:
+                            p[2] < ti.max(terrain.berm[i, j], terrain.flow_berm[i, j]) + FRESH_BERM_MARGIN_M:
                         serial_tire_io[None] = 1

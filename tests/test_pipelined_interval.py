@@ -84,19 +84,64 @@ def test_the_pipelined_run_on_two_threads_is_the_one_threads_bit_for_bit():
 
 @pytest.mark.parametrize("overrides, pipeline, expected", [
     ([], True, True),                                            # Bekker, one soil: on the berms
-    (["coupling.surface=separate"], True, True),                 # the contact's own surface
+    (["coupling.surface=separate"], True, False),                # the row's rut: the contact memory
     ([], False, False),                                          # asked not to
     (["stress.update=exact"], True, False),                      # the exact update: several tasks
     (["contact.normal_law=penalty"], True, False),               # one soil, on the grid's surface
 ])
 def test_the_pipelined_interval_only_where_the_tire_reads_nothing_the_columns_write(ti32, overrides, pipeline,
                                                                                     expected):
-    """The tire of n + 1 runs beside the columns of n: only where it reads neither the grid's
-    surface nor anything else the column task writes (the penalty law on one soil presses
-    into the grid's surface), and only for the fast update in one launch."""
+    """The tire of n + 1 runs beside the columns of n: only where it reads nothing the
+    column task writes (the penalty law on one soil presses into the grid's surface) and
+    the row of n nothing the tire of n + 1 writes (on the contact's own surface the row's
+    rut is the contact memory), and only for the fast update in one launch."""
     from terratire.engine.config import load_scenario
     from terratire.engine.simulation import WheelRun
 
     sc, _ = load_scenario("rolling_ltx", SHORT_MAIN_JOB + overrides)
     assert WheelRun(sc, pipeline=pipeline, launch="one").pipelined is expected
     assert not WheelRun(sc, pipeline=pipeline, launch="two").pipelined      # --quick-compile's two launches
+
+
+@pytest.mark.slow
+def test_a_pipelined_run_stopped_with_an_interval_pending_resumes_bit_for_bit(ti32, tmp_path):
+    """A checkpoint at a safe point holds a pending interval (the tire one interval ahead of
+    the soil and the rows: WheelRun._pending_t, a host cache the checkpoint keeps): a run
+    with a periodic checkpoint after interval 30 of the rolling phase, stopped by a fault in
+    interval 37, resumed from that checkpoint into the same WheelRun (rewound), gives the
+    uninterrupted run's time series and soil bit for bit."""
+    from terratire.engine import checkpoint as ck
+    from terratire.engine import simulation
+    from terratire.engine.config import load_scenario
+
+    sc, _ = load_scenario("rolling_ltx", SHORT_MAIN_JOB)
+    sim = simulation.WheelRun(sc, launch="one")
+    assert sim.pipelined
+    ref = simulation.run_wheel(sc, sim=sim)
+    ref_ts, ref_fields = ref["timeseries"].copy(), sim.terrain.fields()
+    sim.rewind(sc)
+    sim.checkpointer = ck.Checkpointer(tmp_path, 1e9, sc)
+    calls = {"n": 0}
+    step = sim.pipelined_interval
+
+    def stopping_interval(*args):
+        calls["n"] += 1
+        if calls["n"] == 37:
+            raise RuntimeError("a fault in interval 37")
+        return step(*args)
+
+    sim.pipelined_interval = stopping_interval
+    sim.checkpointer.due = lambda: calls["n"] == 30
+    with pytest.raises(RuntimeError):
+        sim.run()
+    del sim.pipelined_interval
+    arrays, host = ck.read_checkpoint(tmp_path / ck.CHECKPOINT_FILE, "ck")
+    assert host["caches"]["run._pending_t"] is not None          # the checkpoint holds a pending interval
+    sim.rewind(sc)
+    sim.checkpointer = None
+    sim.restore_state(arrays, host)
+    res = simulation.run_wheel(sc, sim=sim)
+    assert np.array_equal(ref_ts, res["timeseries"])
+    fields = sim.terrain.fields()
+    for key in FIELDS:
+        assert np.array_equal(ref_fields[key], fields[key]), key
