@@ -131,8 +131,8 @@ def kernel_wheel_interval_pipelined(
     WheelRun.pipelined_interval; docs/performance.md, "The pipelined interval")."""
     ti.loop_config(serialize=True)
     for _ in range(1):
-        stage_io[None] = kd.func_wheel_row_tire(t, pass_index, r_e, heading_in, rigid, tire, soil, grid_box, grid_bottom,
-                                             buried_depth, health_io)
+        stage_io[None] = kd.func_wheel_row_tire(t, pass_index, r_e, heading_in, rigid, tire, soil, grid_box,
+                                                grid_bottom, buried_depth, health_io)
     ku.func_fast_update_before_columns(terrain, soil, n_nodes, cap, terrain_dt)
     ku.func_copy_flow_memory(terrain, soil)
     u = ku.func_fast_columns_region(terrain)
