@@ -163,13 +163,16 @@ class WheelRun:
 
     def __init__(self, sc: WheelScenario, source: str = "<scenario>", quiet: bool = True,
                  step_kernel: str = "auto", time_stages: bool = False, launch: str = "auto",
-                 pipeline: bool = True):
+                 pipeline: bool = False):
         """``time_stages``: launch the loads, stress and compaction separately and wait for
         each stage, so that ``stage_s`` splits the time (the profile of perf.bench_rolling);
         otherwise an interval is one or two launches (``launch``, INTERVAL_LAUNCHES) and
         nothing waits (kernels.wheel_interval; on a GPU three, tire, terrain and row, which
         return before they finish).  ``pipeline``: :meth:`run` takes each interval's soil
-        beside the next interval's tire where that is safe (:attr:`pipelined`)."""
+        beside the next interval's tire where that is safe (:attr:`pipelined`).  Off by
+        default: the final build of 2026-12-24 ran the main job slower on two threads
+        pipelined than plain (0.308 against 0.229 wall/sim, ab_rolling), where the build
+        before its fresh-berm guard had run 1.20-1.41x faster (docs/performance.md)."""
         self.info = backend.ensure()
         self.launch = interval_launch(launch, self.info.cfg_optimization)
         # the interval's launch, past taichi's per-call template lookup (backend.PreparedLaunch)

@@ -64,10 +64,10 @@ CONTRACT_CASE = ("rolling_ltx.yaml", 1.0, ["tire.masses_per_plane=48"])
 OUTSIDE_CONTRACT = ("displacement_work_j",)
 
 
-def run_shortened(scenario, roll_s, overrides, update, launch="auto"):
+def run_shortened(scenario, roll_s, overrides, update, launch="auto", pipeline=False):
     """One wheel run of ``scenario`` (a path or a shipped name) on the current backend with
     ``stress.update=update`` and its last phase cut to ``roll_s``, stepped as WheelRun.run
-    steps (pipelined where the run is; ``launch``: WheelRun's): (steady means of the last
+    steps (pipelined where the run is; ``launch``, ``pipeline``: WheelRun's): (steady means of the last
     half of that phase, the soil's total energy, the terrain's fields, wall s, whether it
     was pipelined, whether its pipelined interval fell back to the plain order)."""
     from ..engine.config import load_scenario
@@ -76,7 +76,7 @@ def run_shortened(scenario, roll_s, overrides, update, launch="auto"):
 
     path = SCENARIOS / scenario if not Path(scenario).exists() else Path(scenario)
     sc, _ = load_scenario(path, list(overrides) + [f"stress.update={update}"])
-    run = WheelRun(sc, launch=launch)
+    run = WheelRun(sc, launch=launch, pipeline=pipeline)
     t0 = time.perf_counter()
     for p in range(sc.passes):
         run.place(sc.phases[0].drivers)

@@ -70,7 +70,7 @@ def test_the_bands_cut_off_at_fast_cutoff_and_the_exact_update_at_cutoff(ti32):
 @pytest.mark.slow
 def test_fast_update_holds_the_contract_on_the_reference_case(ti32):
     exact = run_shortened("rolling_ltx.yaml", 1.0, ["tire.masses_per_plane=48"], "exact")
-    fast = run_shortened("rolling_ltx.yaml", 1.0, ["tire.masses_per_plane=48"], "fast", launch="one")
+    fast = run_shortened("rolling_ltx.yaml", 1.0, ["tire.masses_per_plane=48"], "fast", launch="one", pipeline=True)
     assert fast[4] and not fast[5] and not exact[4]     # the users' fast update: pipelined throughout
     check_contract(contract_errors(exact, fast))
     # energy and power per cell: the fields add up to the totals
@@ -83,7 +83,8 @@ def test_fast_update_holds_the_contract_when_cornering(ti32):
     """cornering_ltx (10 deg slip angle, 2 deg camber, bulldozing) shortened the same way.
     (multipass_rigid and lugged_rigid take the FFT path, which is always exact.)"""
     exact = run_shortened("cornering_ltx.yaml", 1.0, ["tire.masses_per_plane=48"], "exact")
-    fast = run_shortened("cornering_ltx.yaml", 1.0, ["tire.masses_per_plane=48"], "fast", launch="one")
+    fast = run_shortened("cornering_ltx.yaml", 1.0, ["tire.masses_per_plane=48"], "fast", launch="one",
+                         pipeline=True)
     # the wheel rides onto its own berm: the pipelined interval put its tire after the soil
     # (kernels.wheel_interval.func_flag_fresh_berms); with the tire beside the soil all the
     # way, the top cells under the berm read 12 % (density change) and 17 % (sigma_z_max)

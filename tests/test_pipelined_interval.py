@@ -23,7 +23,7 @@ def _pipelined_run(sc):
     --quick-compile does, where a run is not pipelined) run through WheelRun.run."""
     from terratire.engine.simulation import WheelRun
 
-    run = WheelRun(sc, launch="one")
+    run = WheelRun(sc, launch="one", pipeline=True)
     res = run.run()
     return run, res
 
@@ -115,7 +115,7 @@ def test_a_pipelined_run_stopped_with_an_interval_pending_resumes_bit_for_bit(ti
     from terratire.engine.config import load_scenario
 
     sc, _ = load_scenario("rolling_ltx", SHORT_MAIN_JOB)
-    sim = simulation.WheelRun(sc, launch="one")
+    sim = simulation.WheelRun(sc, launch="one", pipeline=True)
     assert sim.pipelined
     ref = simulation.run_wheel(sc, sim=sim)
     ref_ts, ref_fields = ref["timeseries"].copy(), sim.terrain.fields()
