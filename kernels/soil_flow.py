@@ -147,14 +147,33 @@ def func_displace(
             line = first + offset
             moved = ti.Vector([0.0, 0.0, 0.0])
             for c in range(u[2 * axis], u[2 * axis + 1]):
-                i, j = line, c
-                if ti.static(axis == 0):
-                    i, j = c, line
+                i, j = func_line_column(axis, line, c)
                 moved += func_displace_column(prm, h0, cell_area, axis, n_cols, lo, hi, nz, mass_in, rho_p_in, i,
                                               j, lowest_io, displaced_io, berm_from_io, berm_io, offset_io,
                                               surface_io, surface_change_io, displacement_work_io, live,
                                               live_lowest_io)
             flow_io[line] = flow_io[line] + moved
+
+
+@ti.func
+def func_line_column(axis: ti.template(), line, c):
+    """The grid column (i, j) at index ``c`` across the track on ``line``, the index along
+    the track of a line of columns across it (``axis``: the grid's axis across the track,
+    Terrain.berm_axis); func_line_of inverts it."""
+    i, j = line, c
+    if ti.static(axis == 0):
+        i, j = c, line
+    return i, j
+
+
+@ti.func
+def func_line_of(axis: ti.template(), i, j):
+    """The line of columns across the track that grid column (i, j) lies on, as an index
+    along the track (func_line_column)."""
+    line = i
+    if ti.static(axis == 0):
+        line = j
+    return line
 
 
 @ti.func

@@ -72,26 +72,3 @@ def func_spread_item(m, n):
     """The item of iteration m of func_spread_range(n): n where there is none."""
     return func_item(m, n, ti.static(cpu_threads()))
 
-
-@ti.func
-def func_worker_range():
-    """The range of a loop with one iteration per thread that does any work (func_worker):
-    each of the T threads' blocks of a split range-for of T x 512 iterations is 512 long."""
-    r = 1
-    if ti.static(cpu_threads() > 1):
-        r = ti.static(cpu_threads() * TAICHI_CPU_MIN_BLOCK)
-    return r
-
-
-@ti.func
-def func_worker(m):
-    """The worker of iteration m of func_worker_range(): the thread's index at the first
-    iteration of its block, -1 at the others.  (If the pool ran two blocks on one thread,
-    that thread would be two workers in turn: work shared through an atomic counter, as
-    the pipelined interval's rows are, still gets done once.)"""
-    w = m
-    if ti.static(cpu_threads() > 1):
-        w = -1
-        if m % TAICHI_CPU_MIN_BLOCK == 0:
-            w = m // TAICHI_CPU_MIN_BLOCK
-    return w

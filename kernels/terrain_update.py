@@ -147,9 +147,7 @@ def func_copy_flow_memory(terrain: ti.template(), contact: ti.template()):
         ti.loop_config(serialize=True)
         for line in range(u[2 * along], u[2 * along + 1]):
             for c in range(n_across):
-                i, j = line, c
-                if ti.static(axis == 0):
-                    i, j = c, line
+                i, j = sf.func_line_column(axis, line, c)
                 memory_out[i, j] = contact.lowest[i, j]
                 berm_out[i, j] = terrain.berm[i, j]
 

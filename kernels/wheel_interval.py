@@ -21,6 +21,7 @@ import taichi as ti
 
 from . import contact as ct
 from . import diagnostics as kd
+from . import soil_flow as sf
 from . import spread as sp
 from . import terrain_update as ku
 from . import tire_dynamics as kt
@@ -138,12 +139,16 @@ def kernel_wheel_interval_pipelined(
     u = ku.func_fast_columns_region(terrain)
     terrain.rows_taken[None] = 0
     beside = serial_tire_io[None] == 0
-    for m in range(sp.func_worker_range()):
-        w = sp.func_worker(m)
+    # one worker per thread: the T threads' items dealt in turn (kernels.spread), thread t's
+    # first item t, its others none (T).  (Were two blocks run on one thread, it would be two
+    # workers in turn: the rows, shared through an atomic counter, still get done once.)
+    n_workers = ti.static(sp.cpu_threads())
+    for m in range(sp.func_spread_range(n_workers)):
+        w = sp.func_spread_item(m, n_workers)
         if w == 0 and beside:
             for _s in range(n_sub):
                 kt.func_tire_substep(dt, rim_mass, rigid, ground, law, tire, soil)
-        if w >= 0:
+        if w < n_workers:
             ku.func_fast_rows_taken(terrain, u)
     ku.func_fast_band_sums(terrain)
     ku.func_terrain_displace_copied(terrain, soil)
@@ -177,7 +182,7 @@ def func_flag_fresh_berms(tire: ti.template(), soil: ti.template(), terrain: ti.
             ci, cj, _inside = ct.func_column(p[0], p[1], prm, nx, ny)
             for di, dj in ti.static(ti.ndrange((-1, 2), (-1, 2))):
                 i, j = ci + di, cj + dj
-                line = i if ti.static(along == 0) else j
+                line = sf.func_line_of(axis, i, j)
                 if 0 <= i < nx and 0 <= j < ny and u[2 * along] <= line < u[2 * along + 1]:
                     # (above the higher of the two: a berm the flow lowered had borne too)
                     if terrain.berm[i, j] != terrain.flow_berm[i, j] and \

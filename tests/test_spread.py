@@ -63,6 +63,44 @@ def test_one_thread_is_the_plain_loop(ti32):
     assert np.array_equal(item.to_numpy(), np.arange(700))
 
 
+def test_the_worker_loop_has_one_worker_per_thread_and_they_run_at_once(ti32):
+    """func_spread_range / func_spread_item over as many items as threads, as the pipelined
+    interval deals its workers (kernels.wheel_interval), on the two threads of ti32:
+    workers 0 and 1, once each, at the same time (worker 0 waits for worker 1's mark,
+    bounded); there the tire runs on worker 0 while worker 1 takes rows.  Until 2026-12-24
+    a helper of its own gave that loop a range of 1 (a ti.static assignment inside a
+    ti.static if), and the second worker never ran."""
+    if not sp.on_cpu():
+        pytest.skip("the worker loop splits only on the CPU")
+    threads = sp.cpu_threads()
+    assert threads == 2
+    n_range = ti.field(ti.i32, ())
+    runs = ti.field(ti.i32, 4)
+    mark = ti.field(ti.i32, ())
+    saw_mark = ti.field(ti.i32, ())
+
+    @ti.kernel
+    def workers(spin_limit: ti.i32):
+        n_range[None] = sp.func_spread_range(threads)
+        mark[None] = 0
+        for m in range(sp.func_spread_range(threads)):
+            w = sp.func_spread_item(m, threads)
+            if w < threads:
+                ti.atomic_add(runs[w], 1)
+            if w == 1:
+                ti.atomic_add(mark[None], 1)
+            if w == 0:
+                k = 0
+                while ti.atomic_add(mark[None], 0) == 0 and k < spin_limit:
+                    k += 1
+                saw_mark[None] = ti.atomic_add(mark[None], 0)
+
+    workers(1 << 27)
+    assert n_range[None] == threads * sp.TAICHI_CPU_MIN_BLOCK
+    assert runs.to_numpy().tolist() == [1, 1, 0, 0]
+    assert saw_mark[None] == 1
+
+
 @pytest.mark.slow
 def test_the_fast_update_on_two_threads_is_the_one_threads_soil_bit_for_bit():
     """The fused fast update's columns, coarse nodes and berm lines, dealt to two threads in
