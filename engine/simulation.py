@@ -163,16 +163,14 @@ class WheelRun:
 
     def __init__(self, sc: WheelScenario, source: str = "<scenario>", quiet: bool = True,
                  step_kernel: str = "auto", time_stages: bool = False, launch: str = "auto",
-                 pipeline: bool = False):
+                 pipeline: bool = True):
         """``time_stages``: launch the loads, stress and compaction separately and wait for
         each stage, so that ``stage_s`` splits the time (the profile of perf.bench_rolling);
         otherwise an interval is one or two launches (``launch``, INTERVAL_LAUNCHES) and
         nothing waits (kernels.wheel_interval; on a GPU three, tire, terrain and row, which
         return before they finish).  ``pipeline``: :meth:`run` takes each interval's soil
-        beside the next interval's tire where that is safe (:attr:`pipelined`).  Off by
-        default: the final build of 2026-12-24 ran the main job slower on two threads
-        pipelined than plain (0.308 against 0.229 wall/sim, ab_rolling), where the build
-        before its fresh-berm guard had run 1.20-1.41x faster (docs/performance.md)."""
+        beside the next interval's tire where that is safe (:attr:`pipelined`); ``False``
+        keeps the plain order (the baseline of ``perf.ab_rolling``'s ``plain`` variant)."""
         self.info = backend.ensure()
         self.launch = interval_launch(launch, self.info.cfg_optimization)
         # the interval's launch, past taichi's per-call template lookup (backend.PreparedLaunch)
@@ -311,9 +309,7 @@ class WheelRun:
         self.drain(pass_index, drv)
         sc, st, tr = self.sc, self.steps, self.terrain
         n_nodes, cap = self.tire.pos.shape[0], sc.coupling.cap_at_contact_pressure
-        if self._heading_of is not drv:
-            self.heading[None] = heading_frame(drv).tolist()
-            self._heading_of = drv
+        self._set_heading(drv)
         if not self.time_stages and not self.tire.block_step:
             update = tr.update_plan(st["terrain_dt"], self.contact) if sc.coupling.terrain else "loads"
             if update is not None:
@@ -331,6 +327,19 @@ class WheelRun:
         self._timed("diagnostics", kd.kernel_record_wheel, *row, self.tire.rigid, self.tire, self.contact,
                     self.contact.law, tr, *checks)
         self.recorder.advance()
+
+    def _set_heading(self, drv) -> None:
+        """The heading field (the row's frame) for driver set ``drv``, written when it changes."""
+        if self._heading_of is not drv:
+            self.heading[None] = heading_frame(drv).tolist()
+            self._heading_of = drv
+
+    @property
+    def launched_every_kernel(self) -> bool:
+        """Whether the intervals so far launched every kernel the steady ones will: after
+        the first interval, or pipelined after the second (the first is the tire's alone),
+        so that what follows no longer compiles."""
+        return not self.pipelined or self._pipelined_launches > 0
 
     def pipelined_interval(self, pass_index: int, drv) -> None:
         """One terrain interval as :meth:`run` takes it: where the run is :attr:`pipelined`,
@@ -351,9 +360,7 @@ class WheelRun:
             self.interval(pass_index, drv)
             return
         st = self.steps
-        if self._heading_of is not drv:
-            self.heading[None] = heading_frame(drv).tolist()
-            self._heading_of = drv
+        self._set_heading(drv)
         t0 = time.perf_counter()
         if self._pending_t is None:
             self.tire.step(st["n_sub"], st["dt"])
@@ -466,7 +473,6 @@ class WheelRun:
         first_interval_s = start.first_interval_s
         pass_ends = list(start.pass_ends)
         count = start.count
-        first_intervals = 0                 # intervals in the first, compiling, part
         self._at = start if hook is not None else None        # the last safe point (None: between them)
         defer = DeferSignals() if hook is not None else None
 
@@ -498,8 +504,7 @@ class WheelRun:
                         for n in range(start.interval if within else 0, n_intervals):
                             self._at = None
                             self.pipelined_interval(p, ph.drivers)
-                            first_intervals += 1
-                            if first_interval_s is None and (not self.pipelined or self._pipelined_launches):
+                            if first_interval_s is None and self.launched_every_kernel:
                                 # the first interval compiles every kernel (or loads it from Taichi's
                                 # offline cache; pipelined, the first two): timed apart so the steady
                                 # rate can be reported

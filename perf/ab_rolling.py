@@ -13,13 +13,13 @@ launch was visible this way and invisible in ``bench rolling``.
 A variant is a name and ``--set`` overrides of the scenario (the main job by default);
 ``run.*`` keys are refused, because every variant shares the one backend (CPU, f32,
 ``--threads``).
-Without ``--variant``: ``fast`` (the scenario as shipped), ``pipelined`` (the same with
-the pipelined interval, engine.simulation.WheelRun ``pipeline=True``: each interval's
-soil beside the next interval's tire; off by default), ``exact`` (``stress.update:
-exact``) and ``no-soil`` (``coupling.terrain: false``: the tire, its contact and the row,
-no terrain update: the part of an interval the soil does not cost).  A variant named
-``pipelined`` is always built with the pipelined interval.  Every variant steps as
-WheelRun.run does (WheelRun.pipelined_interval).
+Without ``--variant``: ``fast`` (the scenario as shipped), ``plain`` (the same without
+the pipelined interval, engine.simulation.WheelRun ``pipeline=False``: each interval's
+tire, then its soil), ``exact`` (``stress.update: exact``) and ``no-soil``
+(``coupling.terrain: false``: the tire, its contact and the row, no terrain update: the
+part of an interval the soil does not cost).  A variant named ``plain`` is always built
+without the pipelined interval.  Every variant steps as WheelRun.run does
+(WheelRun.pipelined_interval).
 
     python -m terratire.perf.ab_rolling [--threads 2] [--rounds 12] [--block 48]
         [--variant NAME KEY=VALUE ...] ...
@@ -39,10 +39,10 @@ from typing import Dict, List, Sequence, Tuple
 from .common import positive_int, print_table, rolling_run, sets_run_keys, upper_middle, write_results
 
 SCENARIO = "rolling_ltx"
-PIPELINED = "pipelined"    # the variant built with the pipelined interval
+PLAIN = "plain"            # the variant built without the pipelined interval
 DEFAULT_VARIANTS: Tuple[Tuple[str, Tuple[str, ...]], ...] = (
     ("fast", ()),
-    (PIPELINED, ()),
+    (PLAIN, ()),
     ("exact", ("stress.update=exact",)),
     ("no-soil", ("coupling.terrain=false",)),
 )
@@ -57,7 +57,7 @@ def measure(threads: int, variants: Sequence[Tuple[str, Sequence[str]]], rounds:
     backend.init("cpu", threads, "f32")
     built = []
     for name, overrides in variants:
-        run, drivers = rolling_run(scenario, overrides, warmup, pipeline=name == PIPELINED)
+        run, drivers = rolling_run(scenario, overrides, warmup, pipeline=name != PLAIN)
         built.append((name, list(overrides), run, drivers, []))
     backend.sync()
     for k in range(rounds):

@@ -64,12 +64,13 @@ CONTRACT_CASE = ("rolling_ltx.yaml", 1.0, ["tire.masses_per_plane=48"])
 OUTSIDE_CONTRACT = ("displacement_work_j",)
 
 
-def run_shortened(scenario, roll_s, overrides, update, launch="auto", pipeline=False):
+def run_shortened(scenario, roll_s, overrides, update, launch="auto", pipeline=True):
     """One wheel run of ``scenario`` (a path or a shipped name) on the current backend with
     ``stress.update=update`` and its last phase cut to ``roll_s``, stepped as WheelRun.run
-    steps (pipelined where the run is; ``launch``, ``pipeline``: WheelRun's): (steady means of the last
-    half of that phase, the soil's total energy, the terrain's fields, wall s, whether it
-    was pipelined, whether its pipelined interval fell back to the plain order)."""
+    steps (pipelined where the run is; ``launch``, ``pipeline``: WheelRun's): (steady
+    means of the last half of that phase, the soil's total energy, the terrain's fields,
+    wall s, whether it was pipelined, whether its pipelined interval fell back to the
+    plain order)."""
     from ..engine.config import load_scenario
     from ..engine.drivers import apply_drivers
     from ..engine.simulation import WHEEL_COLUMNS, WheelRun
@@ -154,7 +155,7 @@ def time_rolling(threads, precision, arch, seconds, overrides=(), case="referenc
         for _ in range(int(round(0.15 / run.steps["terrain_dt"]))):
             run.pipelined_interval(0, roll)
             # the first interval compiles (pipelined: the first two, the tire's alone first)
-            if first is None and (not run.pipelined or run._pipelined_launches):
+            if first is None and run.launched_every_kernel:
                 backend.sync()
                 first = time.perf_counter() - t_first
         run.drain(0, roll)
