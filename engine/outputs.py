@@ -137,14 +137,29 @@ def _jsonable(obj: Any) -> Any:
     return obj
 
 
-def git_commit() -> Optional[str]:
-    """The source tree's git commit, if it is a checkout (None otherwise)."""
+def _git(args: List[str], where: Optional[os.PathLike]) -> Optional[str]:
+    """``git args`` run in ``where`` (default: this package's folder): its output, or None
+    where that is not a checkout or git is missing."""
     try:
-        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=Path(__file__).resolve().parent,
+        out = subprocess.run(["git", *args], cwd=Path(where) if where else Path(__file__).resolve().parent,
                              capture_output=True, text=True, timeout=5)
-        return out.stdout.strip() or None if out.returncode == 0 else None
+        return out.stdout if out.returncode == 0 else None
     except Exception:
         return None
+
+
+def git_commit(where: Optional[os.PathLike] = None) -> Optional[str]:
+    """The source tree's git commit, if it is a checkout (None otherwise)."""
+    out = _git(["rev-parse", "HEAD"], where)
+    return (out.strip() or None) if out is not None else None
+
+
+def git_tree_dirty(where: Optional[os.PathLike] = None) -> Optional[bool]:
+    """Whether the checkout's tracked files differ from its commit (None: not a checkout).
+    Benchmarks record it beside the commit, so that a number read on uncommitted code says
+    so (2026-12-24: two A/Bs of a working copy could not be reproduced from any commit)."""
+    out = _git(["status", "--porcelain", "--untracked-files=no"], where)
+    return bool(out.strip()) if out is not None else None
 
 
 class RunDirectory:

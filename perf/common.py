@@ -13,10 +13,14 @@ def machine() -> Dict:
 
 
 def write_results(out_dir, name: str, rows: List[Dict], extra: Dict = None) -> Dict:
-    """Write ``<out_dir>/bench_<name>.json`` (benchmark, machine, rows) and say where."""
+    """Write ``<out_dir>/bench_<name>.json`` (benchmark, machine, the source's git commit
+    and whether its tree was dirty, rows) and say where."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    rec = {"benchmark": name, "machine": machine(), "rows": rows, **(extra or {})}
+    from ..engine.outputs import git_commit, git_tree_dirty
+
+    source = {"git_commit": git_commit(), "tree_dirty": git_tree_dirty()}
+    rec = {"benchmark": name, "machine": machine(), "source": source, "rows": rows, **(extra or {})}
     path = out_dir / f"bench_{name}.json"
     path.write_text(json.dumps(rec, indent=2))
     print(f"wrote {path}")

@@ -158,3 +158,42 @@ def test_bench_rolling_thread_ratios_of_wall_and_of_the_cores_probe():
     speedups, probes = thread_ratios(rows, ["reference", "fast", "scm"], "f32")
     assert speedups == {"reference": {2: pytest.approx(1.5)}, "fast": {2: pytest.approx(2.0)}}
     assert probes == {"reference": {2: pytest.approx(1.0)}, "fast": {}}
+
+
+def test_benchmark_json_records_the_commit_and_whether_the_tree_was_dirty(tmp_path, monkeypatch):
+    """perf.common.write_results' ``source``: the commit and the dirty flag of a checkout
+    (engine.outputs.git_commit / git_tree_dirty), None outside one; a tracked file's edit
+    makes the tree dirty, an untracked file does not."""
+    import json
+    import shutil
+    import subprocess
+
+    from terratire.engine import outputs
+    from terratire.perf import common
+
+    if shutil.which("git") is None:
+        pytest.skip("git is not installed")
+    repo = tmp_path / "repo"
+    repo.mkdir()
+    git = ["git", "-C", str(repo), "-c", "user.name=t", "-c", "user.email=t@t"]
+    subprocess.run(git + ["init", "-q"], check=True)
+    (repo / "a.txt").write_text("one\n")
+    subprocess.run(git + ["add", "a.txt"], check=True)
+    subprocess.run(git + ["commit", "-q", "-m", "a"], check=True)
+    head = subprocess.run(git + ["rev-parse", "HEAD"], check=True, capture_output=True, text=True).stdout.strip()
+    assert outputs.git_commit(repo) == head and len(head) == 40
+    assert outputs.git_tree_dirty(repo) is False
+    (repo / "new.txt").write_text("untracked\n")
+    assert outputs.git_tree_dirty(repo) is False
+    (repo / "a.txt").write_text("two\n")
+    assert outputs.git_tree_dirty(repo) is True
+    plain = tmp_path / "not_a_checkout"
+    plain.mkdir()
+    monkeypatch.setenv("GIT_CEILING_DIRECTORIES", str(tmp_path))
+    assert outputs.git_commit(plain) is None and outputs.git_tree_dirty(plain) is None
+
+    monkeypatch.setattr(outputs, "git_commit", lambda where=None: head)
+    monkeypatch.setattr(outputs, "git_tree_dirty", lambda where=None: True)
+    common.write_results(tmp_path / "out", "probe", [{"x": 1}])
+    rec = json.loads((tmp_path / "out" / "bench_probe.json").read_text())
+    assert rec["source"] == {"git_commit": head, "tree_dirty": True} and rec["rows"] == [{"x": 1}]
