@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# GPU check, prepared for a lent CUDA machine (one short run, < 5 minutes):
+# GPU check, prepared for a lent CUDA machine (one short run, < 10 minutes, the device tool's limit):
 #   1. the correctness tests that exercise the kernels, on arch=cuda (no CPU fallback);
 #   2. the benchmarks on arch=cuda, f32 and f64, then one table of the headline numbers.
 # Usage (repository root):  bash perf/gpu_check.sh [OUT_DIR]
@@ -37,10 +37,12 @@ timeout 60 python -m terratire.perf.bench_stress_fft --arch "$ARCH" --threads 1 
 timeout 40 python -m terratire.perf.bench_compaction --arch "$ARCH" --threads 1 --precision f32 f64 --quick --out "$OUT" \
     > "$OUT/compaction.txt" 2>&1
 timeout 60 python -m terratire.perf.bench_tire --arch "$ARCH" --nm 100 --precision f32 --steps 2000 --out "$OUT" > "$OUT/tire.txt" 2>&1
-# the main job in fast and exact mode, the fast preset and the SCM case; the fast-against-exact
-# contract is left out here (tests/test_fast_update.py and bench rolling on the CPU hold it)
-timeout 90 python -m terratire.perf.bench_rolling --arch "$ARCH" --threads 1 --seconds 0.5 --no-contract --out "$OUT" \
-    > "$OUT/rolling.txt" 2>&1
+# the main job (fast update, the default) and the SCM case; the exact mode, the fast preset and
+# the fast-against-exact contract are left out here (tests/test_fast_update.py and bench rolling
+# on the CPU hold it).  All four cases did not fit 90 s in the CPU dry run; these two took 32 s
+# there with a warm kernel cache, and a bare machine compiles them first (about 150 s on the CPU).
+timeout 200 python -m terratire.perf.bench_rolling --arch "$ARCH" --threads 1 --seconds 0.5 --no-contract \
+    --cases reference scm --out "$OUT" > "$OUT/rolling.txt" 2>&1
 python - "$OUT" "$ARCH" <<'PY' | tee "$OUT/table.txt"
 import json, sys
 from pathlib import Path
