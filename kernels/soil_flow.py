@@ -48,10 +48,9 @@ def func_find_berm(i, j, s: ti.template(), axis: ti.template(), lo, hi, origin, 
     c = j if ti.static(axis == 1) else i
     found = OFF_GRID
     step = c + s
+    line = func_line_of(axis, i, j)
     while 0 <= step < n_b and found == OFF_GRID:
-        ii, jj = i, step
-        if ti.static(axis == 0):
-            ii, jj = step, j
+        ii, jj = func_line_column(axis, line, step)
         centre = origin + (step + 0.5) * spacing
         if (centre < lo or centre > hi) and lowest_in[ii, jj] >= berm_in[ii, jj] - 1e-9:
             found = step
@@ -73,12 +72,11 @@ def func_spread_berm(i, j, start, s: ti.template(), share, axis: ti.template(), 
     if start == OFF_GRID:
         lost = share
     else:
+        line = func_line_of(axis, i, j)
         for q in range(n_cols):
             c = start + s * q
             if 0 <= c < n_b:
-                ii, jj = i, c
-                if ti.static(axis == 0):
-                    ii, jj = c, j
+                ii, jj = func_line_column(axis, line, c)
                 # an untouched column's memory is its surface: it rises with the berm
                 if lowest_io[ii, jj] >= berm_io[ii, jj] - 1e-9:
                     lowest_io[ii, jj] = lowest_io[ii, jj] + each
@@ -159,7 +157,7 @@ def func_displace(
 def func_line_column(axis: ti.template(), line, c):
     """The grid column (i, j) at index ``c`` across the track on ``line``, the index along
     the track of a line of columns across it (``axis``: the grid's axis across the track,
-    Terrain.berm_axis); func_line_of inverts it."""
+    Terrain.berm_axis, along which a berm spreads); func_line_of inverts it."""
     i, j = line, c
     if ti.static(axis == 0):
         i, j = c, line
